@@ -1,0 +1,318 @@
+//! Experiment files: schema, checks, overrides, sweeps.
+//!
+//! [`load`] is the one entry point: it reads a file, parses it against the
+//! schema (stage one, [`schema`]), applies `--set` overrides, expands the
+//! sweep into cells, resolves graphs, and builds one checked [`Scenario`] per
+//! cell (stage two, [`validate`]). Every problem of every cell is reported at
+//! once, each with its file, line and column where known; nothing runs until
+//! the whole experiment is valid.
+
+pub mod error;
+pub mod graphs;
+pub mod locate;
+pub mod overrides;
+pub mod schema;
+pub mod tagged;
+pub mod validate;
+pub mod values;
+
+pub use error::{ConfigError, Problem};
+pub use overrides::Override;
+pub use schema::RawExperiment;
+
+use crate::graph::Graph;
+use crate::model::Scenario;
+use crate::rng::cell_key;
+use error::Problems;
+use graphs::GraphContext;
+use locate::line_of;
+use serde_yaml::Value;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Most cells one experiment may expand to.
+pub const MAX_CELLS: usize = 100_000;
+
+/// A checked experiment, ready to run.
+#[derive(Debug, Clone)]
+pub struct Experiment {
+    /// Its name (the `name` field, or the file's stem).
+    pub name: String,
+    /// The file it came from, as named.
+    pub file: String,
+    /// The experiment after `--set` overrides, with every default written out.
+    pub resolved: RawExperiment,
+    /// The cells of the sweep (one if there is no sweep).
+    pub cells: Vec<Cell>,
+}
+
+/// One result cell: a point of the sweep.
+#[derive(Debug, Clone)]
+pub struct Cell {
+    /// Position in the sweep's cross product.
+    pub index: usize,
+    /// The sweep's keys and this cell's values (empty without a sweep).
+    pub assignment: Vec<(String, Value)>,
+    /// [`cell_key`] of the assignment text: the cell's random-stream coordinate.
+    pub key: u64,
+    /// The cell's experiment, sweep applied.
+    pub raw: RawExperiment,
+    /// The compiled world.
+    pub scenario: Scenario,
+}
+
+impl Cell {
+    /// `key=value,...`, or `-` without a sweep.
+    pub fn label(&self) -> String {
+        if self.assignment.is_empty() {
+            "-".into()
+        } else {
+            overrides::assignment_text(&self.assignment)
+        }
+    }
+}
+
+/// Reads a text file, with messages for what it is not.
+pub fn read_text_file(path: &Path) -> Result<String, String> {
+    let meta = std::fs::metadata(path).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound => "no such file".to_string(),
+        _ => format!("cannot read: {e}"),
+    })?;
+    if meta.is_dir() {
+        return Err("is a directory, not a file".into());
+    }
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read: {e}"))?;
+    if let Some(i) = bytes.iter().position(|&b| b == 0) {
+        return Err(format!("is not a text file (a NUL byte at offset {i})"));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        format!(
+            "is not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        )
+    })
+}
+
+/// Parses YAML text as an experiment (stage one only), for tests and tools.
+pub fn parse_str(file: &str, text: &str) -> Result<RawExperiment, ConfigError> {
+    let v: Value = serde_yaml::from_str(text).map_err(|e| Problem::from_yaml(file, &e))?;
+    if v.is_null() {
+        return Err(Problem::new(file, "the file is empty: an experiment needs at least `graph`, `robots` and `algorithm` (see docs/yaml.md)").into());
+    }
+    if !v.is_mapping() {
+        return Err(Problem::new(
+            file,
+            "expected a map of experiment fields (graph, robots, algorithm, ...) at the top level",
+        )
+        .at(Some(1), Some(1))
+        .into());
+    }
+    Ok(serde_yaml::from_str::<RawExperiment>(text).map_err(|e| Problem::from_yaml(file, &e))?)
+}
+
+/// Loads and checks an experiment file with `--set` overrides applied in order.
+pub fn load(path: &Path, sets: &[Override]) -> Result<Experiment, ConfigError> {
+    let file = path.display().to_string();
+    let text = read_text_file(path).map_err(|m| Problem::new(&file, m))?;
+    let dir = path
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."));
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("experiment")
+        .to_string();
+    load_text(&file, &text, &dir, &stem, sets)
+}
+
+/// As [`load`], from text; `dir` is where relative graph paths are looked up.
+pub fn load_text(
+    file: &str,
+    text: &str,
+    dir: &Path,
+    stem: &str,
+    sets: &[Override],
+) -> Result<Experiment, ConfigError> {
+    parse_str(file, text)?;
+    let mut doc: Value = serde_yaml::from_str(text).map_err(|e| Problem::from_yaml(file, &e))?;
+
+    // --set overrides, then one typed parse of the result
+    let mut problems = Problems::default();
+    for o in sets {
+        if o.key == "sweep" || o.key.starts_with("sweep.") {
+            problems.push(Problem::new(
+                file,
+                format!(
+                    "--set {}: a sweep cannot be changed with --set; edit the file",
+                    o.text
+                ),
+            ));
+            continue;
+        }
+        if let Err(e) = overrides::set_path(&mut doc, &o.key, o.value.clone()) {
+            problems.push(Problem::new(file, format!("--set {}: {e}", o.text)));
+        }
+    }
+    std::mem::take(&mut problems).finish()?;
+    let base: RawExperiment = serde_yaml::from_value(doc.clone()).map_err(|e| {
+        let names: Vec<&str> = sets.iter().map(|o| o.text.as_str()).collect();
+        Problem::new(
+            file,
+            format!("after --set {}: {}", names.join(" --set "), e),
+        )
+    })?;
+
+    // sweep cells
+    let sweep = base.sweep.0.clone();
+    let count: usize = sweep
+        .iter()
+        .map(|(_, v)| v.len())
+        .try_fold(1usize, |a, b| a.checked_mul(b))
+        .unwrap_or(usize::MAX);
+    if count > MAX_CELLS {
+        return Err(Problem::new(
+            file,
+            format!("the sweep has {count} cells; at most {MAX_CELLS} are allowed"),
+        )
+        .at(line_of(text, "sweep"), None)
+        .into());
+    }
+    if let Value::Mapping(m) = &mut doc {
+        m.remove("sweep");
+    }
+    let ctx = GraphContext {
+        file: file.to_string(),
+        text: text.to_string(),
+        dir: dir.to_path_buf(),
+    };
+    let mut graph_cache: HashMap<String, Result<Arc<Graph>, Problem>> = HashMap::new();
+    let mut cells = Vec::new();
+    for (index, assignment) in overrides::cross_product(&sweep).into_iter().enumerate() {
+        let label = overrides::assignment_text(&assignment);
+        let swept = |key: &str| {
+            assignment.iter().any(|(k, _)| {
+                key == k || key.starts_with(&format!("{k}.")) || k.starts_with(&format!("{key}."))
+            })
+        };
+        let note = |key: &str| {
+            if swept(key) {
+                Some(format!("in sweep cell {index} ({label})"))
+            } else {
+                sets.iter()
+                    .find(|o| key.starts_with(&o.key) || o.key.starts_with(key))
+                    .map(|o| format!("value from --set {}", o.text))
+            }
+        };
+        let mut cell_doc = doc.clone();
+        let mut ok = true;
+        for (k, v) in &assignment {
+            if let Err(e) = overrides::set_path(&mut cell_doc, k, v.clone()) {
+                problems.push(
+                    Problem::new(file, format!("sweep `{k}`: {e}")).at(sweep_line(text, k), None),
+                );
+                ok = false;
+            }
+        }
+        if !ok {
+            continue;
+        }
+        let raw: RawExperiment = match serde_yaml::from_value(cell_doc) {
+            Ok(r) => r,
+            Err(e) => {
+                let key = assignment
+                    .iter()
+                    .map(|(k, _)| k.as_str())
+                    .find(|k| e.to_string().starts_with(k))
+                    .or(assignment.first().map(|(k, _)| k.as_str()))
+                    .unwrap_or("");
+                problems.push(
+                    Problem::new(file, format!("sweep cell {index} ({label}): {}", strip(&e)))
+                        .at(sweep_line(text, key), None),
+                );
+                continue;
+            }
+        };
+        let gkey = serde_json::to_string(&raw.graph).unwrap_or_default();
+        let graph = graph_cache
+            .entry(gkey)
+            .or_insert_with(|| graphs::resolve(&raw.graph, &ctx).map(Arc::new))
+            .clone();
+        let graph = match graph {
+            Ok(g) => g,
+            Err(p) => {
+                let p = match note("graph") {
+                    Some(n) if p.file == file => p.note(n),
+                    _ => p,
+                };
+                problems.push(p);
+                continue;
+            }
+        };
+        match validate::scenario(&raw, graph) {
+            Ok(scenario) => cells.push(Cell {
+                index,
+                key: cell_key(&label),
+                assignment,
+                raw,
+                scenario,
+            }),
+            Err(fps) => {
+                for fp in fps {
+                    let mut path = fp.path.clone();
+                    if path == "algorithm" {
+                        if let Some(tok) = fp.message.split_whitespace().next() {
+                            if tok.starts_with("algorithm.") {
+                                path = tok.trim_end_matches(':').to_string();
+                            }
+                        }
+                    }
+                    let msg = if fp.message.starts_with(path.as_str()) {
+                        fp.message.clone()
+                    } else {
+                        format!("{path}: {}", fp.message)
+                    };
+                    let mut p = Problem::new(file, msg);
+                    match note(&path) {
+                        Some(n) if swept(&path) => p = p.at(sweep_line(text, &path), None).note(n),
+                        Some(n) => p = p.note(n),
+                        None => p = p.at(line_of(text, &path), None),
+                    }
+                    problems.push(p);
+                }
+            }
+        }
+    }
+    problems.finish()?;
+    let name = base.name.clone().unwrap_or_else(|| stem.to_string());
+    if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
+        return Err(Problem::new(
+            file,
+            format!("name `{name}` cannot name an output directory"),
+        )
+        .at(line_of(text, "name"), None)
+        .into());
+    }
+    Ok(Experiment {
+        name,
+        file: file.to_string(),
+        resolved: base,
+        cells,
+    })
+}
+
+fn strip(e: &serde_yaml::Error) -> String {
+    let s = e.to_string();
+    match s.rfind(" at line ") {
+        Some(i) => s[..i].to_string(),
+        None => s,
+    }
+}
+
+/// The line of a sweep key (`sweep:` then the key), or of the swept field itself.
+fn sweep_line(text: &str, key: &str) -> Option<usize> {
+    let start = text.find("sweep")?;
+    let rel = text[start..].find(key).map(|i| i + start)?;
+    Some(text[..rel].matches('\n').count() + 1)
+}

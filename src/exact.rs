@@ -1,0 +1,369 @@
+//! Exact evaluation of fixed paths: the forward recursion of semantics.md.
+//!
+//! A deterministic decentralised policy is one fixed path per robot, so the
+//! only randomness left is the target's and the failures'. The recursion
+//! carries, for every *failure state* — the set of functioning robots and,
+//! with `stationary_sensor`, the set of nodes held by sensors — the
+//! sub-probability vector `P(target at v, not yet caught, state)`, and steps
+//! it through semantics.md's order: failures split states, the target's
+//! motion propagates each vector (the reactive rule uses the state's
+//! functioning robots), the robots' nodes are zeroed and the removed mass is
+//! the capture probability of that step. Then
+//! `E[T] = sum_t t P(T = t) + t_max P(no capture by t_max)`.
+//!
+//! With `withdraw` there are at most `2^N` states, so a 5-robot MUSEUM plan
+//! costs `O(t_max 2^N (n + m))`: milliseconds. With `stationary_sensor` and
+//! in-execution failures a state also remembers where sensors stand, which
+//! can grow large; [`ExactLimits`] bounds it and the evaluator says so
+//! instead of running out of memory. For `K` independent targets the expected
+//! number caught is `K` times one target's capture probability (each target's
+//! marginal is the single-target problem; captures do not interact).
+
+use crate::graph::NodeId;
+use crate::model::{CaptureRule, ExecFailures, Motion, Scenario};
+use std::collections::HashMap;
+
+/// Exact figures of a fixed-path policy.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExactResult {
+    /// `E[T]` (single target).
+    pub mean_capture_time: f64,
+    /// `P(T <= t_max with a capture)` of one target.
+    pub capture_probability: f64,
+    /// `E[T] / t_max`.
+    pub resiliency_score: f64,
+    /// `K * capture_probability`: expected number of targets caught.
+    pub mean_targets_captured: f64,
+    /// `P(T = t)` for `t = 0..=t_max`.
+    pub capture_by_step: Vec<f64>,
+    /// The largest number of failure states carried at once.
+    pub peak_states: usize,
+}
+
+/// Bounds on the exact evaluator's work.
+#[derive(Debug, Clone, Copy)]
+pub struct ExactLimits {
+    /// Most failure states at once (each holds `n` numbers).
+    pub max_states: usize,
+}
+
+impl Default for ExactLimits {
+    fn default() -> Self {
+        ExactLimits {
+            max_states: 1 << 18,
+        }
+    }
+}
+
+/// Why an exact evaluation was not done.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExactError {
+    /// The state space outgrew the limit.
+    #[error("exact evaluation needs more than {limit} failure states at step {t} (stationary sensors remember where each failed robot stands); set `evaluation.exact: false` to use Monte Carlo only")]
+    TooManyStates {
+        /// The limit.
+        limit: usize,
+        /// The step at which it was exceeded.
+        t: u32,
+    },
+    /// Paths do not match the scenario.
+    #[error("{0}")]
+    BadPaths(String),
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+struct Key {
+    alive: u64,
+    sensors: Vec<u64>,
+}
+
+struct State {
+    key: Key,
+    mass: Vec<f64>,
+}
+
+/// The recursion's working set: states in a deterministic (creation) order.
+struct States {
+    list: Vec<State>,
+    index: HashMap<Key, usize>,
+    n: usize,
+    words: usize,
+}
+
+impl States {
+    fn new(n: usize, sensors: bool) -> Self {
+        States {
+            list: Vec::new(),
+            index: HashMap::new(),
+            n,
+            words: if sensors { n.div_ceil(64) } else { 0 },
+        }
+    }
+
+    fn slot(&mut self, key: Key) -> usize {
+        if let Some(&i) = self.index.get(&key) {
+            return i;
+        }
+        let i = self.list.len();
+        self.index.insert(key.clone(), i);
+        self.list.push(State {
+            key,
+            mass: vec![0.0; self.n],
+        });
+        i
+    }
+
+    /// The key of state `i` after robot `r` at node `at` fails.
+    fn failed_key(&self, i: usize, r: usize, at: NodeId) -> Key {
+        let mut k = self.list[i].key.clone();
+        k.alive &= !(1u64 << r);
+        if self.words > 0 {
+            k.sensors[at / 64] |= 1u64 << (at % 64);
+        }
+        k
+    }
+
+    /// Moves `frac` of state `i`'s mass to the state where robot `r` (at `at`) has failed.
+    fn split(&mut self, i: usize, r: usize, at: NodeId, frac: f64, keep: f64) {
+        let key = self.failed_key(i, r, at);
+        let j = self.slot(key);
+        debug_assert_ne!(i, j);
+        let (a, b) = if i < j {
+            let (x, y) = self.list.split_at_mut(j);
+            (&mut x[i], &mut y[0])
+        } else {
+            let (x, y) = self.list.split_at_mut(i);
+            (&mut y[0], &mut x[j])
+        };
+        for (src, dst) in a.mass.iter_mut().zip(b.mass.iter_mut()) {
+            *dst += *src * frac;
+            *src *= keep;
+        }
+    }
+
+    fn check(&self, limits: &ExactLimits, t: u32) -> Result<(), ExactError> {
+        if self.list.len() > limits.max_states {
+            return Err(ExactError::TooManyStates {
+                limit: limits.max_states,
+                t,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Exact evaluation of `paths` (one per robot, each at least one node long,
+/// starting at the robot's start node; shorter than `t_max + 1` means staying).
+pub fn evaluate(
+    s: &Scenario,
+    paths: &[Vec<NodeId>],
+    limits: &ExactLimits,
+) -> Result<ExactResult, ExactError> {
+    let n = s.num_nodes();
+    let nr = s.num_robots();
+    if paths.len() != nr {
+        return Err(ExactError::BadPaths(format!(
+            "{} paths for {nr} robots",
+            paths.len()
+        )));
+    }
+    for (i, p) in paths.iter().enumerate() {
+        if p.first() != Some(&s.starts[i]) {
+            return Err(ExactError::BadPaths(format!(
+                "path {i} does not begin at robot {i}'s start node"
+            )));
+        }
+        if p.windows(2).any(|w| !s.graph.is_move(w[0], w[1])) {
+            return Err(ExactError::BadPaths(format!(
+                "path {i} jumps between non-adjacent nodes"
+            )));
+        }
+    }
+    let at = |i: usize, t: u32| -> NodeId {
+        let p = &paths[i];
+        p[(t as usize).min(p.len() - 1)]
+    };
+    let sensors = s.failure.sensors();
+    let swap = s.capture == CaptureRule::NodeOrSwap;
+    let g = &*s.graph;
+    let t_max = s.t_max;
+    let mut by_step = vec![0.0; t_max as usize + 1];
+
+    let mut st = States::new(n, sensors);
+    let all: u64 = if nr == 64 { u64::MAX } else { (1u64 << nr) - 1 };
+    let first = st.slot(Key {
+        alive: all,
+        sensors: vec![0; st.words],
+    });
+    st.list[first].mass.copy_from_slice(&s.target.start);
+
+    // t = 0: pre-deployment failures, sensors on start nodes
+    for (r, &p) in s.failure.predeployment.iter().enumerate() {
+        if p > 0.0 {
+            for i in 0..st.list.len() {
+                if st.list[i].key.alive >> r & 1 == 1 {
+                    st.split(i, r, s.starts[r], p, 1.0 - p);
+                }
+            }
+        }
+    }
+    st.check(limits, 0)?;
+    by_step[0] = capture_step(&mut st, |r| at(r, 0));
+
+    let exec_p: Vec<f64> = match &s.failure.in_execution {
+        ExecFailures::PerStep(p) => p.clone(),
+        ExecFailures::Schedule(_) => vec![0.0; nr],
+    };
+    let schedule: &[u32] = match &s.failure.in_execution {
+        ExecFailures::Schedule(v) => v,
+        ExecFailures::PerStep(_) => &[],
+    };
+    let mut next_mass = vec![0.0; n];
+    let mut robots: Vec<NodeId> = Vec::with_capacity(nr);
+    let mut choices: Vec<NodeId> = Vec::new();
+    let mut swaps: Vec<(NodeId, NodeId)> = Vec::new();
+
+    for t in 1..=t_max {
+        // 1. in-execution failures (robots stand at p_{t-1})
+        for (r, &p) in exec_p.iter().enumerate() {
+            if p > 0.0 {
+                for i in 0..st.list.len() {
+                    if st.list[i].key.alive >> r & 1 == 1 {
+                        st.split(i, r, at(r, t - 1), p, 1.0 - p);
+                    }
+                }
+            }
+        }
+        if schedule.contains(&t) {
+            let old = std::mem::replace(&mut st, States::new(n, sensors));
+            for state in old.list {
+                let k = state.key.alive.count_ones();
+                if k == 0 {
+                    let j = st.slot(state.key);
+                    add(&mut st.list[j].mass, &state.mass, 1.0);
+                    continue;
+                }
+                let w = 1.0 / k as f64;
+                let mut m = state.key.alive;
+                while m != 0 {
+                    let r = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    let mut key = state.key.clone();
+                    key.alive &= !(1u64 << r);
+                    if sensors {
+                        let v = at(r, t - 1);
+                        key.sensors[v / 64] |= 1u64 << (v % 64);
+                    }
+                    let j = st.slot(key);
+                    add(&mut st.list[j].mass, &state.mass, w);
+                }
+            }
+        }
+        st.check(limits, t)?;
+
+        // 2. target moves, 3. robots move, 4. capture
+        let mut caught = 0.0;
+        for state in st.list.iter_mut() {
+            let alive = state.key.alive;
+            if alive == 0 && !sensors {
+                continue; // nobody can catch this mass any more
+            }
+            robots.clear();
+            swaps.clear();
+            let mut m = alive;
+            while m != 0 {
+                let r = m.trailing_zeros() as usize;
+                m &= m - 1;
+                robots.push(at(r, t - 1));
+                let (from, to) = (at(r, t - 1), at(r, t));
+                if swap && from != to && !swaps.contains(&(to, from)) {
+                    // target moving to -> from while the robot moves from -> to
+                    swaps.push((to, from));
+                }
+            }
+            next_mass.iter_mut().for_each(|x| *x = 0.0);
+            for u in 0..n {
+                let mu = state.mass[u];
+                if mu == 0.0 {
+                    continue;
+                }
+                let mut push = |v: NodeId, p: f64| {
+                    if swap && swaps.contains(&(u, v)) {
+                        caught += mu * p;
+                    } else {
+                        next_mass[v] += mu * p;
+                    }
+                };
+                match &s.target.motion {
+                    Motion::ReactiveAdversarial => {
+                        Motion::adversarial_choices(g, u, &robots, &mut choices);
+                        let p = 1.0 / choices.len() as f64;
+                        for &v in &choices {
+                            push(v, p);
+                        }
+                    }
+                    motion => motion.for_each_successor(g, u, &mut push),
+                }
+            }
+            std::mem::swap(&mut state.mass, &mut next_mass);
+            caught += zero_caught(state, sensors, &mut |r| at(r, t));
+        }
+        by_step[t as usize] = caught;
+    }
+
+    let capture_probability: f64 = by_step.iter().sum();
+    let mean_capture_time = by_step
+        .iter()
+        .enumerate()
+        .map(|(t, &p)| t as f64 * p)
+        .sum::<f64>()
+        + t_max as f64 * (1.0 - capture_probability).max(0.0);
+    Ok(ExactResult {
+        mean_capture_time,
+        capture_probability,
+        resiliency_score: mean_capture_time / t_max as f64,
+        mean_targets_captured: s.target.count as f64 * capture_probability,
+        capture_by_step: by_step,
+        peak_states: st.list.len(),
+    })
+}
+
+fn add(dst: &mut [f64], src: &[f64], w: f64) {
+    for (d, s) in dst.iter_mut().zip(src) {
+        *d += s * w;
+    }
+}
+
+/// Zeroes the nodes held by functioning robots and sensors; returns the mass removed.
+fn zero_caught(state: &mut State, sensors: bool, pos: &mut dyn FnMut(usize) -> NodeId) -> f64 {
+    let mut caught = 0.0;
+    let mut m = state.key.alive;
+    while m != 0 {
+        let r = m.trailing_zeros() as usize;
+        m &= m - 1;
+        let v = pos(r);
+        caught += state.mass[v];
+        state.mass[v] = 0.0;
+    }
+    if sensors {
+        for (w, &bits) in state.key.sensors.iter().enumerate() {
+            let mut b = bits;
+            while b != 0 {
+                let v = w * 64 + b.trailing_zeros() as usize;
+                b &= b - 1;
+                caught += state.mass[v];
+                state.mass[v] = 0.0;
+            }
+        }
+    }
+    caught
+}
+
+/// Capture at one step for every state (node rule only).
+fn capture_step(st: &mut States, mut pos: impl FnMut(usize) -> NodeId) -> f64 {
+    let sensors = st.words > 0;
+    st.list
+        .iter_mut()
+        .map(|s| zero_caught(s, sensors, &mut pos))
+        .sum()
+}

@@ -1,0 +1,50 @@
+//! # rmures: resilient multirobot efficient search experiments
+//!
+//! A team of robots searches a graph for a moving target while robots fail
+//! silently, before deployment or at any step. `rmures` runs such
+//! experiments from declarative YAML files, deterministically: the same file
+//! and seed give byte-identical `results.json`, whatever the thread count.
+//!
+//! The model is fixed in `docs/semantics.md`; the pieces:
+//! - [`config`]: the YAML schema, checks with file/line errors, `--set`, sweeps;
+//! - [`graph`]: graphs (built-in MUSEUM and OFFICE, files, CSV, generators);
+//! - [`model`]: the compiled world of one cell ([`model::Scenario`]);
+//! - [`sim`] and [`montecarlo`]: episodes and their parallel evaluation;
+//! - [`exact`]: exact evaluation of fixed paths;
+//! - [`algo`]: the [`algo::Algorithm`] trait and the searchers;
+//! - [`nn`]: small MLPs with hand-written backprop, mixers, optimizers;
+//! - [`runner`] and [`report`]: running an experiment and writing its files.
+//!
+//! ```
+//! let yaml = r#"
+//! graph: {nodes: [1, 2, 3], edges: [[1, 2], [2, 3]]}
+//! robots: {count: 1, start: 1}
+//! target: {motion: stationary, start: {node: 3}}
+//! horizon: 4
+//! algorithm: {fixed_paths: {paths: [[1, 2, 3]]}}
+//! evaluation: {runs: 100}
+//! "#;
+//! let exp = rmures::config::load_text("inline.yaml", yaml, ".".as_ref(), "inline", &[]).unwrap();
+//! let out = rmures::runner::run(&exp, &Default::default(), &()).unwrap();
+//! assert_eq!(out.cells[0].exact_mean_capture_time, Some(2.0));
+//! assert_eq!(out.cells[0].mean_capture_time, 2.0);
+//! ```
+//!
+//! Determinism: every random number comes from a ChaCha8 stream keyed by
+//! `(seed, cell, purpose)` with the episode index as stream number
+//! ([`rng`]); Monte Carlo totals are integers merged associatively.
+#![warn(missing_docs)]
+
+pub mod algo;
+pub mod bench;
+pub mod config;
+pub mod exact;
+pub mod graph;
+pub mod label;
+pub mod model;
+pub mod montecarlo;
+pub mod nn;
+pub mod report;
+pub mod rng;
+pub mod runner;
+pub mod sim;

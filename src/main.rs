@@ -1,0 +1,186 @@
+//! The `rmures` command line: parse, call the library, print.
+
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rmures::config::{self, Override};
+use rmures::runner::{self, CellResult, RunObserver, RunOptions};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Resilient multirobot efficient search experiments, declarative and deterministic.
+///
+/// An experiment is one YAML file: a graph, the robots, the target, the
+/// failure model, an algorithm and how to evaluate it, optionally with a
+/// sweep over any field. The same file and seed always give the same
+/// results.json. See docs/yaml.md for every field.
+#[derive(Parser)]
+#[command(name = "rmures", version, about, long_about, after_help = EXAMPLES)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+const EXAMPLES: &str = "Examples:
+  rmures run experiments/quickstart.yaml
+  rmures run experiments/quickstart.yaml --set robots.count=5 --set failure.predeployment=0.2
+  rmures validate experiments/quickstart.yaml
+  rmures graph museum
+  rmures graph office --dot > office.dot
+  rmures bench";
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run an experiment: evaluate every cell, print a table, write DIR/results.json.
+    ///
+    /// Writes results.json (deterministic: a rerun gives the same bytes),
+    /// results.csv, config.yaml (the resolved experiment, rerunnable) and
+    /// timings.json into the output directory.
+    Run {
+        /// The experiment YAML file.
+        file: PathBuf,
+        /// Override any field: `--set robots.count=4`, `--set failure.in_execution=[0.1,0]`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<Override>,
+        /// Output directory [default: runs/<experiment name>].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Worker threads [default: one per core]. Results do not depend on it.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+        threads: Option<u16>,
+        /// Print no table and no progress bar.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Check an experiment file; print the resolved config and the number of cells.
+    Validate {
+        /// The experiment YAML file.
+        file: PathBuf,
+        /// Override any field, as for `run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<Override>,
+    },
+    /// Describe a graph (a built-in name or a file), or write it as Graphviz DOT.
+    Graph {
+        /// `museum`, `office`, `fig4_toy`, `fig3_corridor`, or a path to a .yaml/.csv graph.
+        graph: String,
+        /// Write Graphviz DOT to standard output instead.
+        #[arg(long)]
+        dot: bool,
+    },
+    /// Measure the engine's speed (Monte Carlo and exact evaluation on MUSEUM) and print figures.
+    Bench {
+        /// Monte Carlo episodes to time.
+        #[arg(long, default_value_t = 400_000)]
+        runs: u64,
+        /// Worker threads [default: one per core].
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+}
+
+struct Progress {
+    bar: ProgressBar,
+}
+
+impl RunObserver for Progress {
+    fn cell_started(&self, cell: &config::Cell, episodes: u64) {
+        self.bar
+            .set_message(format!("cell {} {}", cell.index, cell.label()));
+        self.bar.set_length(
+            self.bar
+                .length()
+                .unwrap_or(0)
+                .max(self.bar.position() + episodes),
+        );
+    }
+    fn episodes_done(&self, n: u64) {
+        self.bar.inc(n);
+    }
+    fn cell_finished(&self, _cell: &config::Cell, _r: &CellResult) {}
+}
+
+fn init_logging() {
+    use tracing_subscriber::EnvFilter;
+    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("warn"));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_ansi(std::io::stderr().is_terminal())
+        .try_init();
+}
+
+fn main() -> ExitCode {
+    init_logging();
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Run {
+            file,
+            sets,
+            out,
+            threads,
+            quiet,
+        } => {
+            let exp = config::load(&file, &sets)?;
+            let total: u64 = exp.cells.iter().map(|c| c.raw.evaluation.runs).sum();
+            let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+            if quiet || !std::io::stderr().is_terminal() {
+                bar.set_draw_target(ProgressDrawTarget::hidden());
+            }
+            bar.set_style(
+                ProgressStyle::with_template(
+                    "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} episodes {msg}",
+                )
+                .expect("valid template"),
+            );
+            let opts = RunOptions {
+                threads: threads.map(usize::from),
+                ..Default::default()
+            };
+            let output = runner::run(&exp, &opts, &Progress { bar: bar.clone() })?;
+            bar.finish_and_clear();
+            let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&exp.name));
+            rmures::report::write_run(&dir, &exp, &output)?;
+            if !quiet {
+                print!("{}", rmures::report::table(&output));
+                println!("wrote {}", dir.join("results.json").display());
+            }
+            Ok(())
+        }
+        Command::Validate { file, sets } => {
+            let exp = config::load(&file, &sets)?;
+            print!("{}", rmures::report::resolved_yaml(&exp));
+            println!(
+                "# {}: valid, {} cell{}",
+                exp.file,
+                exp.cells.len(),
+                if exp.cells.len() == 1 { "" } else { "s" }
+            );
+            Ok(())
+        }
+        Command::Graph { graph, dot } => {
+            let g = rmures::config::graphs::load_named(&graph)?;
+            if dot {
+                print!("{}", g.to_dot());
+            } else {
+                print!("{}", g.describe());
+            }
+            Ok(())
+        }
+        Command::Bench { runs, threads } => {
+            let report = rmures::bench::run(runs, threads)?;
+            print!("{report}");
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,730 @@
+//! A tiny two-layer perceptron (`input -> hidden (ReLU) -> output`) with
+//! hand-written backpropagation, used as each robot's own Q-network.
+//!
+//! The networks are tiny, so a hand-rolled implementation over one flat
+//! `Vec<f64>` of parameters is simple and fast: optimisers, gradient clipping
+//! and target-network copies all work on plain slices, and there is no
+//! dependency beyond `rand_core` for the seeded initialisation.
+//!
+//! # Parameter layout
+//!
+//! All parameters live in one flat vector (see [`Mlp::params`]), in this order:
+//!
+//! | block | length            | storage                                                        |
+//! |-------|-------------------|----------------------------------------------------------------|
+//! | `W1`  | `input * hidden`  | column-major: column `j` is `params[j*hidden..(j+1)*hidden]`   |
+//! | `b1`  | `hidden`          |                                                                |
+//! | `W2`  | `output * hidden` | row-major: output `k` is `params[o + k*hidden..o + (k+1)*hidden]` |
+//! | `b2`  | `output`          |                                                                |
+//!
+//! (`o = input*hidden + hidden` is where `W2` starts.)
+//!
+//! The forward pass is `pre = W1 x + b1`, `act = max(pre, 0)`,
+//! `out = W2 act + b2`. The ReLU derivative at exactly `pre == 0` is taken as 0.
+//!
+//! # Incremental first layer
+//!
+//! The input of a robot's Q-network is `[s_t ; onehot(dest)]` of length `2n`,
+//! where `s_t = onehot(p_t) + beta * s_{t-1}` is a discounted encoding of the
+//! position history. Because the first layer is linear and `W1` is stored
+//! column-major, the projection of the history part obeys the recursion
+//!
+//! ```text
+//! z_t = W1_s s_t = beta * z_{t-1} + input_column(p_t)        (O(hidden) per step)
+//! ```
+//!
+//! and for each candidate action the projection of the whole input is
+//! `z_t + input_column(n + dest)`. [`Mlp::forward_from_projection`] finishes
+//! the pass from such a projection ([`Mlp::forward_from_projection_plus`] adds
+//! the destination column on the fly, without a temporary), so one Q value
+//! costs `O(hidden)` per output instead of `O(n * hidden)`. The gradient of
+//! such a pass is obtained with [`Mlp::backward_sparse`] from the nonzero
+//! input entries (`s_t`'s visited nodes and `n + dest`).
+//!
+//! ```
+//! use rand_chacha::ChaCha8Rng;
+//! use rand_core::SeedableRng;
+//! use rmures::nn::Mlp;
+//!
+//! let n = 4; // graph nodes
+//! let beta = 0.5;
+//! let mut rng = ChaCha8Rng::seed_from_u64(7);
+//! let net = Mlp::new(2 * n, 8, 1, &mut rng);
+//! let mut cache = net.new_cache();
+//!
+//! // Robot visited nodes 0, 2, 1 (in that order); the recursion keeps z = W1_s s.
+//! let mut s = vec![0.0; n];
+//! let mut z = vec![0.0; net.hidden()];
+//! for &p in &[0usize, 2, 1] {
+//!     for v in s.iter_mut() {
+//!         *v *= beta;
+//!     }
+//!     s[p] += 1.0;
+//!     for (zi, &w) in z.iter_mut().zip(net.input_column(p)) {
+//!         *zi = beta * *zi + w;
+//!     }
+//! }
+//!
+//! // Q value of the action moving to node 3, both ways.
+//! let dest = 3;
+//! let mut za = z.clone();
+//! for (zi, &w) in za.iter_mut().zip(net.input_column(n + dest)) {
+//!     *zi += w;
+//! }
+//! let q_fast = net.forward_from_projection(&za, &mut cache)[0];
+//!
+//! let mut x = s.clone();
+//! x.extend((0..n).map(|j| if j == dest { 1.0 } else { 0.0 }));
+//! let q_dense = net.forward(&x, &mut cache)[0];
+//! assert!((q_fast - q_dense).abs() <= 1e-12 * (1.0 + q_dense.abs()));
+//! ```
+
+use rand_core::Rng;
+
+/// Hidden units processed at once by the backward pass (stack scratch size).
+const CHUNK: usize = 64;
+
+/// A two-layer perceptron `input -> hidden (ReLU) -> output` whose
+/// parameters are stored in one flat vector (layout in the [module docs](self)).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mlp {
+    input: usize,
+    hidden: usize,
+    output: usize,
+    params: Vec<f64>,
+}
+
+/// Intermediate values of one forward pass, needed by the backward pass.
+///
+/// Create one with [`Mlp::new_cache`] and reuse it across passes to avoid
+/// allocation.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MlpCache {
+    pre: Vec<f64>,
+    act: Vec<f64>,
+    out: Vec<f64>,
+}
+
+impl MlpCache {
+    /// A zeroed cache for a network with `hidden` hidden units and `output` outputs.
+    pub fn new(hidden: usize, output: usize) -> Self {
+        Self {
+            pre: vec![0.0; hidden],
+            act: vec![0.0; hidden],
+            out: vec![0.0; output],
+        }
+    }
+
+    /// Hidden pre-activations `W1 x + b1` of the last forward pass.
+    pub fn pre_activation(&self) -> &[f64] {
+        &self.pre
+    }
+
+    /// Hidden activations `max(pre, 0)` of the last forward pass.
+    pub fn activation(&self) -> &[f64] {
+        &self.act
+    }
+
+    /// Outputs of the last forward pass.
+    pub fn out(&self) -> &[f64] {
+        &self.out
+    }
+
+    /// Resize the buffers if they do not match the network's shape.
+    fn fit(&mut self, hidden: usize, output: usize) {
+        if self.pre.len() != hidden {
+            self.pre.resize(hidden, 0.0);
+            self.act.resize(hidden, 0.0);
+        }
+        if self.out.len() != output {
+            self.out.resize(output, 0.0);
+        }
+    }
+}
+
+/// Uniform sample in `[-limit, limit)` from 53 random bits.
+fn uniform_sym<R: Rng + ?Sized>(rng: &mut R, limit: f64) -> f64 {
+    let u = (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+    (2.0 * u - 1.0) * limit
+}
+
+/// Glorot/Xavier uniform limit `sqrt(6 / (fan_in + fan_out))` (0 if both are 0).
+fn glorot_limit(fan_in: usize, fan_out: usize) -> f64 {
+    let fan = fan_in + fan_out;
+    if fan == 0 {
+        0.0
+    } else {
+        (6.0 / fan as f64).sqrt()
+    }
+}
+
+impl Mlp {
+    /// Seeded initialisation: `W1` uniform in `±sqrt(6/(input+hidden))`
+    /// (Glorot), `W2` uniform in `±sqrt(6/(hidden+output))`, biases 0.
+    ///
+    /// Weights are drawn in storage order (`W1` then `W2`), one `next_u64`
+    /// each, so the same RNG state always gives the same network.
+    pub fn new<R: Rng + ?Sized>(input: usize, hidden: usize, output: usize, rng: &mut R) -> Self {
+        let mut net = Self::zeros(input, hidden, output);
+        let (w1_end, b1_end, w2_end) = net.offsets();
+        let l1 = glorot_limit(input, hidden);
+        for w in &mut net.params[..w1_end] {
+            *w = uniform_sym(rng, l1);
+        }
+        let l2 = glorot_limit(hidden, output);
+        for w in &mut net.params[b1_end..w2_end] {
+            *w = uniform_sym(rng, l2);
+        }
+        net
+    }
+
+    /// A network with every parameter equal to 0.
+    pub fn zeros(input: usize, hidden: usize, output: usize) -> Self {
+        let len = input * hidden + hidden + output * hidden + output;
+        Self {
+            input,
+            hidden,
+            output,
+            params: vec![0.0; len],
+        }
+    }
+
+    /// Input dimension.
+    pub fn input(&self) -> usize {
+        self.input
+    }
+
+    /// Number of hidden units.
+    pub fn hidden(&self) -> usize {
+        self.hidden
+    }
+
+    /// Output dimension.
+    pub fn output(&self) -> usize {
+        self.output
+    }
+
+    /// All parameters, flat (layout in the [module docs](self)).
+    pub fn params(&self) -> &[f64] {
+        &self.params
+    }
+
+    /// All parameters, flat and mutable (layout in the [module docs](self)).
+    pub fn params_mut(&mut self) -> &mut [f64] {
+        &mut self.params
+    }
+
+    /// Total number of parameters (length of [`Mlp::params`] and of gradients).
+    pub fn num_params(&self) -> usize {
+        self.params.len()
+    }
+
+    /// A cache sized for this network.
+    pub fn new_cache(&self) -> MlpCache {
+        MlpCache::new(self.hidden, self.output)
+    }
+
+    /// Ends of the `W1`, `b1` and `W2` blocks in the flat parameter vector.
+    fn offsets(&self) -> (usize, usize, usize) {
+        let w1_end = self.input * self.hidden;
+        let b1_end = w1_end + self.hidden;
+        let w2_end = b1_end + self.output * self.hidden;
+        (w1_end, b1_end, w2_end)
+    }
+
+    /// Column `j` of `W1` (length `hidden`): the first-layer contribution of
+    /// a unit value in input `j`.
+    ///
+    /// # Panics
+    ///
+    /// If `j >= self.input()`.
+    pub fn input_column(&self, j: usize) -> &[f64] {
+        assert!(j < self.input, "input column {j} out of range");
+        &self.params[j * self.hidden..(j + 1) * self.hidden]
+    }
+
+    /// Dense first-layer product `z = W1 x` (without `b1`) written into `z`
+    /// (length `hidden`). Zero entries of `x` are skipped.
+    pub fn project(&self, x: &[f64], z: &mut [f64]) {
+        debug_assert_eq!(x.len(), self.input, "input length");
+        debug_assert_eq!(z.len(), self.hidden, "projection length");
+        z.iter_mut().for_each(|v| *v = 0.0);
+        for (j, &v) in x.iter().enumerate().take(self.input) {
+            if v != 0.0 {
+                for (zi, &w) in z.iter_mut().zip(self.input_column(j)) {
+                    *zi += v * w;
+                }
+            }
+        }
+    }
+
+    /// Sparse first-layer product `z = W1 x` (without `b1`) written into `z`
+    /// (length `hidden`), for the input whose nonzero entries are
+    /// `x_nonzeros: &[(index, value)]`.
+    pub fn project_sparse(&self, x_nonzeros: &[(usize, f64)], z: &mut [f64]) {
+        debug_assert_eq!(z.len(), self.hidden, "projection length");
+        z.iter_mut().for_each(|v| *v = 0.0);
+        for &(j, v) in x_nonzeros {
+            for (zi, &w) in z.iter_mut().zip(self.input_column(j)) {
+                *zi += v * w;
+            }
+        }
+    }
+
+    /// Dense forward pass on `x` (length `input`); returns the outputs
+    /// (length `output`), which are also kept in `cache`.
+    pub fn forward<'c>(&self, x: &[f64], cache: &'c mut MlpCache) -> &'c [f64] {
+        cache.fit(self.hidden, self.output);
+        self.project(x, &mut cache.pre);
+        self.finish(cache)
+    }
+
+    /// Forward pass from a precomputed first-layer product `z = W1 x`
+    /// (length `hidden`, WITHOUT `b1`): adds `b1`, applies ReLU and the second
+    /// layer. Returns the outputs, which are also kept in `cache`.
+    ///
+    /// See the [module docs](self) for the incremental use this enables.
+    pub fn forward_from_projection<'c>(&self, z: &[f64], cache: &'c mut MlpCache) -> &'c [f64] {
+        debug_assert_eq!(z.len(), self.hidden, "projection length");
+        cache.fit(self.hidden, self.output);
+        for (p, &zi) in cache.pre.iter_mut().zip(z) {
+            *p = zi;
+        }
+        self.finish(cache)
+    }
+
+    /// [`Mlp::forward_from_projection`] of `z + input_column(j)`, without
+    /// building that sum: the Q value of the action whose one-hot input is
+    /// `j` (e.g. `n + dest`) from the history projection `z`.
+    ///
+    /// # Panics
+    ///
+    /// If `j >= self.input()`.
+    pub fn forward_from_projection_plus<'c>(
+        &self,
+        z: &[f64],
+        j: usize,
+        cache: &'c mut MlpCache,
+    ) -> &'c [f64] {
+        debug_assert_eq!(z.len(), self.hidden, "projection length");
+        cache.fit(self.hidden, self.output);
+        let col = self.input_column(j);
+        for ((p, &zi), &w) in cache.pre.iter_mut().zip(z).zip(col) {
+            *p = zi + w;
+        }
+        self.finish(cache)
+    }
+
+    /// Second half of the forward pass: `cache.pre` holds `W1 x` on entry.
+    fn finish<'c>(&self, cache: &'c mut MlpCache) -> &'c [f64] {
+        let h = self.hidden;
+        let (w1_end, b1_end, w2_end) = self.offsets();
+        let b1 = &self.params[w1_end..b1_end];
+        for ((p, a), &b) in cache.pre.iter_mut().zip(cache.act.iter_mut()).zip(b1) {
+            *p += b;
+            *a = p.max(0.0);
+        }
+        let w2 = &self.params[b1_end..w2_end];
+        let b2 = &self.params[w2_end..];
+        for (k, (o, &b)) in cache.out.iter_mut().zip(b2).enumerate() {
+            let row = &w2[k * h..(k + 1) * h];
+            *o = b + row.iter().zip(&cache.act).map(|(w, a)| w * a).sum::<f64>();
+        }
+        &cache.out
+    }
+
+    /// Accumulate (`+=`) into `grad` (length `num_params`) the gradient of
+    /// `sum_k grad_out[k] * out_k` with respect to all parameters, for the
+    /// input whose nonzero entries are `x_nonzeros: &[(index, value)]`, using
+    /// the `cache` of that input's forward pass.
+    ///
+    /// Only the `W1` columns of the listed inputs are touched, so the cost is
+    /// `O((nonzeros + output) * hidden)`. Indices must be `< input` and may
+    /// repeat (contributions add); zero values may be listed.
+    pub fn backward_sparse(
+        &self,
+        x_nonzeros: &[(usize, f64)],
+        cache: &MlpCache,
+        grad_out: &[f64],
+        grad: &mut [f64],
+    ) {
+        self.backward_impl(x_nonzeros.iter().copied(), cache, grad_out, grad);
+    }
+
+    /// Accumulate (`+=`) into `grad` (length `num_params`) the gradient of
+    /// `sum_k grad_out[k] * out_k` with respect to all parameters, for the
+    /// dense input `x`, using the `cache` of that input's forward pass.
+    ///
+    /// Zero entries of `x` are skipped, so this gives the same result as
+    /// [`Mlp::backward_sparse`] on the nonzero entries.
+    pub fn backward(&self, x: &[f64], cache: &MlpCache, grad_out: &[f64], grad: &mut [f64]) {
+        debug_assert_eq!(x.len(), self.input, "input length");
+        let nz = x
+            .iter()
+            .copied()
+            .enumerate()
+            .take(self.input)
+            .filter(|&(_, v)| v != 0.0);
+        self.backward_impl(nz, cache, grad_out, grad);
+    }
+
+    fn backward_impl<I>(&self, x_nonzeros: I, cache: &MlpCache, grad_out: &[f64], grad: &mut [f64])
+    where
+        I: Iterator<Item = (usize, f64)> + Clone,
+    {
+        debug_assert_eq!(grad.len(), self.num_params(), "gradient length");
+        debug_assert_eq!(grad_out.len(), self.output, "grad_out length");
+        debug_assert_eq!(cache.pre.len(), self.hidden, "cache hidden size");
+        debug_assert_eq!(cache.out.len(), self.output, "cache output size");
+        let h = self.hidden;
+        let (w1_end, b1_end, w2_end) = self.offsets();
+        let (g_w1, rest) = grad.split_at_mut(w1_end);
+        let (g_b1, rest) = rest.split_at_mut(h);
+        let (g_w2, g_b2) = rest.split_at_mut(w2_end - b1_end);
+        let w2 = &self.params[b1_end..w2_end];
+
+        // Output layer: d/dW2[k][h] = go_k * act_h, d/db2[k] = go_k.
+        for (k, (&go, gb)) in grad_out.iter().zip(g_b2.iter_mut()).enumerate() {
+            *gb += go;
+            if go != 0.0 {
+                for (g, &a) in g_w2[k * h..(k + 1) * h].iter_mut().zip(&cache.act) {
+                    *g += go * a;
+                }
+            }
+        }
+
+        // Hidden layer, CHUNK units at a time so the W1 updates are contiguous
+        // column pieces without heap scratch.
+        let mut delta = [0.0f64; CHUNK];
+        let mut h0 = 0;
+        while h0 < h {
+            let len = CHUNK.min(h - h0);
+            let d = &mut delta[..len];
+            for (i, di) in d.iter_mut().enumerate() {
+                let u = h0 + i;
+                *di = if cache.pre[u] > 0.0 {
+                    grad_out
+                        .iter()
+                        .enumerate()
+                        .map(|(k, &go)| go * w2[k * h + u])
+                        .sum()
+                } else {
+                    0.0
+                };
+            }
+            for (g, &di) in g_b1[h0..h0 + len].iter_mut().zip(d.iter()) {
+                *g += di;
+            }
+            for (j, v) in x_nonzeros.clone() {
+                let start = j * h + h0;
+                for (g, &di) in g_w1[start..start + len].iter_mut().zip(d.iter()) {
+                    *g += v * di;
+                }
+            }
+            h0 += len;
+        }
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use rand_chacha::ChaCha8Rng;
+    use rand_core::SeedableRng;
+
+    /// Discounted encoding `s_t = onehot(p_t) + beta s_{t-1}` of `path`,
+    /// followed by `onehot(dest)`.
+    fn encode(n: usize, path: &[usize], beta: f64, dest: usize) -> Vec<f64> {
+        let mut x = vec![0.0; 2 * n];
+        for &p in path {
+            x[..n].iter_mut().for_each(|v| *v *= beta);
+            x[p] += 1.0;
+        }
+        x[n + dest] = 1.0;
+        x
+    }
+
+    fn nonzeros(x: &[f64]) -> Vec<(usize, f64)> {
+        x.iter()
+            .copied()
+            .enumerate()
+            .filter(|&(_, v)| v != 0.0)
+            .collect()
+    }
+
+    /// Network with every parameter uniform in [-1, 1].
+    fn random_net(input: usize, hidden: usize, output: usize, seed: u64) -> Mlp {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut net = Mlp::zeros(input, hidden, output);
+        for p in net.params_mut() {
+            *p = uniform_sym(&mut rng, 1.0);
+        }
+        net
+    }
+
+    /// Distance from the ReLU kink that every pre-activation of the
+    /// finite-difference tests is moved to (by nudging `b1`).
+    pub(crate) const KINK_MARGIN: f64 = 1e-2;
+
+    /// Finite-difference base step. A central difference at `h = 1e-6` is
+    /// limited by roundoff, about `1e-16 * |f| / h = 1e-10 * |f|` absolute,
+    /// which is far above `1e-5` relative for the tiny (but legitimate)
+    /// gradients that discounted encodings produce (`x_j = beta^k`). The
+    /// functions tested are piecewise polynomial in each single parameter
+    /// (linear for the network output, quadratic for a TD loss with the sum
+    /// mixer) and smooth for log-sum-exp, so a larger step with a fourth-order
+    /// stencil is exact or has `O(h^4)` error, as long as no kink is crossed.
+    const FD_STEP: f64 = 1e-3;
+
+    /// Shift `b1` until no pre-activation of any of `inputs` is within
+    /// [`KINK_MARGIN`] of 0. Returns `false` if that failed (caller rejects the case).
+    pub(crate) fn clear_kinks(net: &mut Mlp, inputs: &[&[f64]]) -> bool {
+        let b1 = net.input() * net.hidden();
+        let mut cache = net.new_cache();
+        for u in 0..net.hidden() {
+            let mut clear = false;
+            for _ in 0..500 {
+                clear = inputs.iter().all(|x| {
+                    net.forward(x, &mut cache);
+                    cache.pre_activation()[u].abs() >= KINK_MARGIN
+                });
+                if clear {
+                    break;
+                }
+                net.params_mut()[b1 + u] += 0.37 * KINK_MARGIN;
+            }
+            if !clear {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Relative error with a `1e-6` floor on the denominator.
+    pub(crate) fn rel_err(a: f64, b: f64) -> f64 {
+        (a - b).abs() / a.abs().max(b.abs()).max(1e-6)
+    }
+
+    /// Step for parameter `i` of `net` over `inputs`: [`FD_STEP`], divided by
+    /// `max(1, max |x_j|)` for a `W1` entry of input column `j`, so that the
+    /// stencil (which reaches `2h`) moves no pre-activation by more than
+    /// `2e-3`, well inside [`KINK_MARGIN`].
+    pub(crate) fn fd_step(net: &Mlp, i: usize, inputs: &[&[f64]]) -> f64 {
+        let (w1_end, _, _) = net.offsets();
+        if i >= w1_end {
+            return FD_STEP;
+        }
+        let j = i / net.hidden();
+        let xmax = inputs.iter().fold(0.0f64, |m, x| m.max(x[j].abs()));
+        FD_STEP / xmax.max(1.0)
+    }
+
+    /// Fourth-order central difference of `f` at `p` with step `h`.
+    pub(crate) fn derivative(p: f64, h: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+        let d1 = f(p + h) - f(p - h);
+        let d2 = f(p + 2.0 * h) - f(p - 2.0 * h);
+        (8.0 * d1 - d2) / (12.0 * h)
+    }
+
+    fn objective(net: &Mlp, x: &[f64], go: &[f64]) -> f64 {
+        let mut cache = net.new_cache();
+        net.forward(x, &mut cache)
+            .iter()
+            .zip(go)
+            .map(|(o, g)| o * g)
+            .sum()
+    }
+
+    /// Dense and sparse backward against finite differences for one case.
+    fn check_backward(
+        n: usize,
+        hidden: usize,
+        go: &[f64],
+        seed: u64,
+        beta: f64,
+        path: &[usize],
+        dest: usize,
+    ) -> Result<(), TestCaseError> {
+        let path: Vec<usize> = path.iter().map(|p| p % n).collect();
+        let x = encode(n, &path, beta, dest % n);
+        let mut net = random_net(2 * n, hidden, go.len(), seed);
+        prop_assume!(clear_kinks(&mut net, &[x.as_slice()]));
+
+        let mut cache = net.new_cache();
+        net.forward(&x, &mut cache);
+        let mut g_dense = vec![0.0; net.num_params()];
+        net.backward(&x, &cache, go, &mut g_dense);
+        let mut g_sparse = vec![0.0; net.num_params()];
+        net.backward_sparse(&nonzeros(&x), &cache, go, &mut g_sparse);
+
+        let mut probe = net.clone();
+        for (i, (&dense, &sparse)) in g_dense.iter().zip(&g_sparse).enumerate() {
+            let p = net.params()[i];
+            let fd = derivative(p, fd_step(&net, i, &[x.as_slice()]), |v| {
+                probe.params_mut()[i] = v;
+                objective(&probe, &x, go)
+            });
+            probe.params_mut()[i] = p;
+            prop_assert!(
+                rel_err(dense, fd) < 1e-5,
+                "dense param {i}: {dense} vs fd {fd}"
+            );
+            prop_assert!(
+                rel_err(sparse, fd) < 1e-5,
+                "sparse param {i}: {sparse} vs fd {fd}"
+            );
+        }
+        Ok(())
+    }
+
+    /// The `z_t = beta z_{t-1} + column(p_t)` recursion plus the destination
+    /// column, through `forward_from_projection`, against the dense forward.
+    fn check_incremental(
+        n: usize,
+        hidden: usize,
+        seed: u64,
+        beta: f64,
+        path: &[usize],
+    ) -> Result<(), TestCaseError> {
+        let net = Mlp::new(2 * n, hidden, 2, &mut ChaCha8Rng::seed_from_u64(seed));
+        let mut cache = net.new_cache();
+        let mut z = vec![0.0; hidden];
+        let mut s = vec![0.0; n];
+        for &p in path {
+            let p = p % n;
+            s.iter_mut().for_each(|v| *v *= beta);
+            s[p] += 1.0;
+            for (zi, &w) in z.iter_mut().zip(net.input_column(p)) {
+                *zi = beta * *zi + w;
+            }
+            for dest in 0..n {
+                let mut za = z.clone();
+                for (zi, &w) in za.iter_mut().zip(net.input_column(n + dest)) {
+                    *zi += w;
+                }
+                let fast = net.forward_from_projection(&za, &mut cache).to_vec();
+                let plus = net.forward_from_projection_plus(&z, n + dest, &mut cache);
+                prop_assert_eq!(plus, fast.as_slice());
+                let mut x = s.clone();
+                x.extend((0..n).map(|j| if j == dest { 1.0 } else { 0.0 }));
+                let dense = net.forward(&x, &mut cache).to_vec();
+                for (a, b) in fast.iter().zip(&dense) {
+                    prop_assert!((a - b).abs() <= 1e-10 * (1.0 + b.abs()), "{a} vs {b}");
+                }
+            }
+        }
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        #[test]
+        fn backward_matches_finite_differences(
+            n in 2usize..8,
+            hidden in 1usize..10,
+            output in 1usize..4,
+            seed in any::<u64>(),
+            beta in 0.0f64..0.95,
+            path in prop::collection::vec(0usize..64, 1..8),
+            dest in 0usize..64,
+            go in prop::collection::vec(-1.0f64..1.0, 3),
+        ) {
+            check_backward(n, hidden, &go[..output], seed, beta, &path, dest)?;
+        }
+
+        #[test]
+        fn incremental_projection_matches_dense(
+            n in 2usize..10,
+            hidden in 1usize..40,
+            seed in any::<u64>(),
+            beta in 0.0f64..1.0,
+            path in prop::collection::vec(0usize..64, 1..20),
+        ) {
+            check_incremental(n, hidden, seed, beta, &path)?;
+        }
+    }
+
+    /// The backward pass works in chunks of `CHUNK` hidden units; cover a
+    /// network with several chunks and a partial last one.
+    #[test]
+    fn backward_matches_finite_differences_across_chunks() {
+        let hidden = 2 * CHUNK + 7;
+        check_backward(3, hidden, &[0.4, -0.9], 9, 0.6, &[0, 2, 1, 2], 1).unwrap();
+    }
+
+    #[test]
+    fn forward_from_projection_agrees_with_forward() {
+        let net = random_net(6, 5, 3, 11);
+        let x = encode(3, &[0, 1, 1, 2], 0.7, 1);
+        let mut cache = net.new_cache();
+        let dense = net.forward(&x, &mut cache).to_vec();
+        let mut z = vec![0.0; 5];
+        net.project(&x, &mut z);
+        let fast = net.forward_from_projection(&z, &mut cache).to_vec();
+        assert_eq!(dense, fast);
+        net.project_sparse(&nonzeros(&x), &mut z);
+        let sparse = net.forward_from_projection(&z, &mut cache).to_vec();
+        assert_eq!(dense, sparse);
+    }
+
+    #[test]
+    fn dense_and_sparse_backward_identical_and_accumulate() {
+        let net = random_net(8, 40, 2, 5);
+        let x = encode(4, &[3, 0, 2], 0.9, 0);
+        let mut cache = net.new_cache();
+        net.forward(&x, &mut cache);
+        let go = [0.3, -1.2];
+        let mut a = vec![0.0; net.num_params()];
+        let mut b = vec![0.0; net.num_params()];
+        net.backward(&x, &cache, &go, &mut a);
+        net.backward_sparse(&nonzeros(&x), &cache, &go, &mut b);
+        assert_eq!(a, b);
+        let once = a.clone();
+        net.backward(&x, &cache, &go, &mut a);
+        for (t, o) in a.iter().zip(&once) {
+            assert_eq!(*t, 2.0 * o);
+        }
+    }
+
+    #[test]
+    fn seeded_init_is_deterministic_and_in_range() {
+        let a = Mlp::new(10, 64, 1, &mut ChaCha8Rng::seed_from_u64(42));
+        let b = Mlp::new(10, 64, 1, &mut ChaCha8Rng::seed_from_u64(42));
+        let c = Mlp::new(10, 64, 1, &mut ChaCha8Rng::seed_from_u64(43));
+        assert_eq!(a, b);
+        assert_ne!(a.params(), c.params());
+        assert_eq!(a.num_params(), 10 * 64 + 64 + 64 + 1);
+        let (w1_end, b1_end, w2_end) = a.offsets();
+        let l1 = (6.0f64 / 74.0).sqrt();
+        let l2 = (6.0f64 / 65.0).sqrt();
+        assert!(a.params()[..w1_end].iter().all(|w| w.abs() <= l1));
+        assert!(a.params()[w1_end..b1_end].iter().all(|&b| b == 0.0));
+        assert!(a.params()[b1_end..w2_end].iter().all(|w| w.abs() <= l2));
+        assert!(a.params()[w2_end..].iter().all(|&b| b == 0.0));
+        // Not degenerate: weights spread over the range.
+        let max = a.params()[..w1_end]
+            .iter()
+            .fold(0.0f64, |m, w| m.max(w.abs()));
+        assert!(max > 0.9 * l1);
+    }
+
+    #[test]
+    fn shapes_and_zero_network() {
+        let net = Mlp::zeros(4, 3, 51);
+        assert_eq!((net.input(), net.hidden(), net.output()), (4, 3, 51));
+        assert_eq!(net.num_params(), 4 * 3 + 3 + 51 * 3 + 51);
+        let mut cache = MlpCache::default();
+        let out = net.forward(&[1.0, 0.0, 0.5, 0.0], &mut cache);
+        assert_eq!(out, &[0.0; 51][..]);
+        assert_eq!(net.input_column(2).len(), 3);
+        // Degenerate shapes do not panic.
+        let empty = Mlp::new(0, 0, 1, &mut ChaCha8Rng::seed_from_u64(0));
+        let mut c = empty.new_cache();
+        assert_eq!(empty.forward(&[], &mut c), &[0.0]);
+        let mut g = vec![0.0; empty.num_params()];
+        empty.backward(&[], &c, &[1.0], &mut g);
+        assert_eq!(g, vec![1.0]);
+    }
+}

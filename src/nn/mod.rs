@@ -1,0 +1,25 @@
+//! Tiny neural networks with hand-written backpropagation for
+//! value-decomposition multi-agent reinforcement learning (VDN and V2DN).
+//!
+//! Each robot owns a small [`Mlp`] `Q_i(s, a)` whose input is
+//! `[s_t ; onehot(dest)]` (length `2n` for a graph of `n` nodes), where
+//! `s_t = onehot(p_t) + beta * s_{t-1}` discounts the robot's position history
+//! and `dest` is the node the action moves to. A [`Mixer`] combines the values
+//! of the functioning robots into `Q_tot` and reports `dQ_tot/dQ_i`; the
+//! learner chains those weights through [`Mlp::backward_sparse`] and updates
+//! each network with an [`Optimizer`] (optionally after [`clip_grad_norm`]).
+//!
+//! * [`mlp`]: the network, its flat parameter layout and the incremental
+//!   first-layer projection that makes one Q value cost `O(hidden)`.
+//! * [`mixer`]: sum (VDN) and log-sum-exp mixing with their derivatives.
+//! * [`optim`]: SGD, Adam and gradient-norm clipping.
+//!
+//! Everything is `f64` and deterministic given the seeded RNG.
+
+pub mod mixer;
+pub mod mlp;
+pub mod optim;
+
+pub use mixer::Mixer;
+pub use mlp::{Mlp, MlpCache};
+pub use optim::{clip_grad_norm, Optimizer, OptimizerKind};

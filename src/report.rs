@@ -1,0 +1,210 @@
+//! Writing a run's results: results.json, results.csv, timings.json, the
+//! resolved config, algorithm artefacts, and the terminal table.
+//!
+//! results.json is deterministic (no timings, no paths, no dates), so a rerun
+//! of the same file gives the same bytes. Every file is written to a
+//! temporary name and renamed into place, so a failed write leaves no
+//! half-written file behind.
+
+use crate::config::Experiment;
+use crate::runner::{CellResult, RunOutput};
+use anyhow::Context as _;
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+#[derive(Serialize)]
+struct ResultsFile<'a> {
+    rmures_version: &'static str,
+    name: &'a str,
+    cells: &'a [CellResult],
+}
+
+/// The bytes of results.json.
+pub fn results_json(exp: &Experiment, out: &RunOutput) -> String {
+    let mut s = serde_json::to_string_pretty(&ResultsFile {
+        rmures_version: env!("CARGO_PKG_VERSION"),
+        name: &exp.name,
+        cells: &out.cells,
+    })
+    .expect("results serialise");
+    s.push('\n');
+    s
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map(|x| x.to_string()).unwrap_or_default()
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// The bytes of results.csv (the scalar columns of results.json).
+pub fn results_csv(out: &RunOutput) -> String {
+    let mut s = String::from(
+        "cell,sweep,algorithm,graph,robots,rho_pre,rho_exec,failed_robots,capture,target_motion,targets,t_max,runs,mean_capture_time,ci95_half_width,resiliency_score,capture_rate,exact_mean_capture_time,exact_resiliency_score,exact_capture_probability,mean_targets_captured,exact_mean_targets_captured\n",
+    );
+    for c in &out.cells {
+        let sweep = serde_json::to_string(&c.sweep).unwrap_or_default();
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            c.cell,
+            csv_field(&sweep),
+            c.algorithm,
+            csv_field(&c.graph),
+            c.robots,
+            c.rho_pre,
+            opt(c.rho_exec),
+            serde_json::to_value(c.failed_robots)
+                .ok()
+                .and_then(|v| v.as_str().map(String::from))
+                .unwrap_or_default(),
+            serde_json::to_value(c.capture)
+                .ok()
+                .and_then(|v| v.as_str().map(String::from))
+                .unwrap_or_default(),
+            c.target_motion,
+            c.targets,
+            c.t_max,
+            c.runs,
+            c.mean_capture_time,
+            opt(c.ci95_half_width),
+            c.resiliency_score,
+            c.capture_rate,
+            opt(c.exact_mean_capture_time),
+            opt(c.exact_resiliency_score),
+            opt(c.exact_capture_probability),
+            opt(c.mean_targets_captured),
+            opt(c.exact_mean_targets_captured.flatten()),
+        );
+    }
+    s
+}
+
+/// The resolved experiment as YAML, with a header naming its origin.
+pub fn resolved_yaml(exp: &Experiment) -> String {
+    let body = serde_yaml::to_string(&exp.resolved).unwrap_or_default();
+    format!(
+        "# Resolved by rmures {} from {} (defaults written out, --set applied).\n# Rerun with: rmures run <this file>\n{body}",
+        env!("CARGO_PKG_VERSION"),
+        exp.file
+    )
+}
+
+/// Writes every output file into `dir` (created if needed).
+pub fn write_run(dir: &Path, exp: &Experiment, out: &RunOutput) -> anyhow::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create output directory {}", dir.display()))?;
+    let mut files: Vec<(String, Vec<u8>)> = vec![
+        ("results.json".into(), results_json(exp, out).into_bytes()),
+        ("results.csv".into(), results_csv(out).into_bytes()),
+        ("config.yaml".into(), resolved_yaml(exp).into_bytes()),
+        (
+            "timings.json".into(),
+            (serde_json::to_string_pretty(&out.timings).unwrap_or_default() + "\n").into_bytes(),
+        ),
+    ];
+    for (cell, a) in &out.artifacts {
+        files.push((format!("cell{cell:03}-{}", a.file_name), a.contents.clone()));
+    }
+    // write everything to temporary names first, then rename into place
+    let mut written = Vec::new();
+    for (name, bytes) in &files {
+        let tmp = dir.join(format!(".{name}.partial"));
+        std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
+        written.push((tmp, dir.join(name)));
+    }
+    for (tmp, fin) in &written {
+        std::fs::rename(tmp, fin).with_context(|| format!("cannot write {}", fin.display()))?;
+    }
+    Ok(written.into_iter().map(|(_, f)| f).collect())
+}
+
+fn f3(v: Option<f64>) -> String {
+    v.map(|x| format!("{x:.3}")).unwrap_or_else(|| "-".into())
+}
+
+/// A readable table of the cells.
+pub fn table(out: &RunOutput) -> String {
+    let mut rows: Vec<[String; 11]> = vec![[
+        "cell",
+        "sweep",
+        "algorithm",
+        "N",
+        "rho_pre",
+        "rho_exec",
+        "runs",
+        "E[T] (MC)",
+        "RS (MC)",
+        "RS exact",
+        "P(capture)",
+    ]
+    .map(String::from)];
+    for c in &out.cells {
+        let sweep = if c.sweep.is_empty() {
+            "-".to_string()
+        } else {
+            c.sweep
+                .iter()
+                .map(|(k, v)| format!("{}={}", k.rsplit('.').next().unwrap_or(k), v))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        let p = c.exact_capture_probability.unwrap_or(c.capture_rate);
+        rows.push([
+            c.cell.to_string(),
+            sweep,
+            c.algorithm.clone(),
+            c.robots.to_string(),
+            format!("{:.3}", c.rho_pre),
+            c.rho_exec
+                .map(|r| format!("{r:.3}"))
+                .unwrap_or_else(|| "sched".into()),
+            c.runs.to_string(),
+            match c.ci95_half_width {
+                Some(h) => format!("{:.2} ± {:.2}", c.mean_capture_time, h),
+                None => format!("{:.2}", c.mean_capture_time),
+            },
+            format!("{:.3}", c.resiliency_score),
+            f3(c.exact_resiliency_score),
+            format!(
+                "{p:.3}{}",
+                if c.exact_capture_probability.is_some() {
+                    ""
+                } else {
+                    " (MC)"
+                }
+            ),
+        ]);
+    }
+    let widths: Vec<usize> = (0..11)
+        .map(|j| rows.iter().map(|r| r[j].chars().count()).max().unwrap_or(0))
+        .collect();
+    let mut s = String::new();
+    for (i, r) in rows.iter().enumerate() {
+        let line: Vec<String> = r
+            .iter()
+            .zip(&widths)
+            .map(|(c, w)| format!("{c:<w$}"))
+            .collect();
+        let _ = writeln!(s, "{}", line.join("  ").trim_end());
+        if i == 0 {
+            let _ = writeln!(
+                s,
+                "{}",
+                widths
+                    .iter()
+                    .map(|w| "-".repeat(*w))
+                    .collect::<Vec<_>>()
+                    .join("  ")
+            );
+        }
+    }
+    s
+}

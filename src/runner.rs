@@ -1,0 +1,299 @@
+//! Running a checked experiment: prepare each cell's policy, evaluate it by
+//! Monte Carlo and, where the policy is fixed paths, exactly.
+//!
+//! The runner is the library form of `rmures run`; the CLI only adds a
+//! progress bar (through [`RunObserver`]) and writes the files.
+
+use crate::algo::{Artifact, PrepareContext};
+use crate::config::{Cell, Experiment};
+use crate::exact::{self, ExactLimits, ExactResult};
+use crate::model::{CaptureRule, ExecFailures, FailedRobots, Motion};
+use crate::montecarlo::{self, McStats};
+use anyhow::Context as _;
+use serde::Serialize;
+use std::time::Instant;
+
+/// How to run.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Worker threads for the episodes (default: rayon's, one per core).
+    pub threads: Option<usize>,
+    /// Bounds on exact evaluation.
+    pub exact_limits: ExactLimits,
+}
+
+/// Hears about progress; `()` hears nothing.
+pub trait RunObserver: Sync {
+    /// A cell starts; `episodes` Monte Carlo runs will follow.
+    fn cell_started(&self, _cell: &Cell, _episodes: u64) {}
+    /// `n` more episodes are done.
+    fn episodes_done(&self, _n: u64) {}
+    /// A cell is done.
+    fn cell_finished(&self, _cell: &Cell, _result: &CellResult) {}
+}
+
+impl RunObserver for () {}
+
+/// One row of results.json. Field names are the interface other tools rely on.
+#[derive(Debug, Clone, Serialize)]
+pub struct CellResult {
+    /// Index in the sweep.
+    pub cell: usize,
+    /// The cell's sweep values (empty without a sweep).
+    pub sweep: serde_json::Map<String, serde_json::Value>,
+    /// Algorithm name.
+    pub algorithm: String,
+    /// Graph name.
+    pub graph: String,
+    /// Team size `N`.
+    pub robots: usize,
+    /// Pre-deployment failure probability (the mean if per robot).
+    pub rho_pre: f64,
+    /// In-execution per-step probability (the mean if per robot; null under a schedule).
+    pub rho_exec: Option<f64>,
+    /// Per-robot pre-deployment probabilities, when they differ.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rho_pre_per_robot: Option<Vec<f64>>,
+    /// Per-robot in-execution probabilities, when they differ.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rho_exec_per_robot: Option<Vec<f64>>,
+    /// Scheduled failure steps, when failures are scheduled.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure_schedule: Option<Vec<u32>>,
+    /// What failed robots do.
+    pub failed_robots: FailedRobots,
+    /// The capture rule.
+    pub capture: CaptureRule,
+    /// Target motion name.
+    pub target_motion: &'static str,
+    /// Number of targets `K`.
+    pub targets: usize,
+    /// Horizon.
+    pub t_max: u32,
+    /// The master seed.
+    pub seed: u64,
+    /// Monte Carlo episodes.
+    pub runs: u64,
+    /// Monte Carlo mean of `T` (for `K > 1`: the step the last target was caught, else `t_max`).
+    pub mean_capture_time: f64,
+    /// Its 95% confidence half-width.
+    pub ci95_half_width: Option<f64>,
+    /// `mean_capture_time / t_max`.
+    pub resiliency_score: f64,
+    /// Fraction of targets caught by `t_max`.
+    pub capture_rate: f64,
+    /// Exact `E[T]` (fixed paths, `K = 1`), else null.
+    pub exact_mean_capture_time: Option<f64>,
+    /// Exact RS, else null.
+    pub exact_resiliency_score: Option<f64>,
+    /// Exact probability that a (each) target is caught by `t_max`, else null.
+    pub exact_capture_probability: Option<f64>,
+    /// `K > 1`: Monte Carlo mean number caught.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mean_targets_captured: Option<f64>,
+    /// `K > 1`: its 95% half-width.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub targets_captured_ci95_half_width: Option<f64>,
+    /// `K > 1`: exact expected number caught (fixed paths), else null.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact_mean_targets_captured: Option<Option<f64>>,
+    /// Why there is no exact figure, when there is none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact_skipped: Option<String>,
+    /// The algorithm's own figures (`greedy_paths`, training statistics, ...).
+    #[serde(flatten)]
+    pub extras: serde_json::Map<String, serde_json::Value>,
+}
+
+/// Wall-clock figures, kept apart from results.json so reruns compare equal.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct CellTiming {
+    /// Cell index.
+    pub cell: usize,
+    /// Training or planning.
+    pub prepare_seconds: f64,
+    /// Monte Carlo.
+    pub monte_carlo_seconds: f64,
+    /// Exact evaluation.
+    pub exact_seconds: f64,
+    /// Robot-steps simulated per second of Monte Carlo.
+    pub robot_steps_per_second: f64,
+}
+
+/// Everything a run produced.
+#[derive(Debug, Clone)]
+pub struct RunOutput {
+    /// One row per cell.
+    pub cells: Vec<CellResult>,
+    /// Timings per cell.
+    pub timings: Vec<CellTiming>,
+    /// Files from algorithms, per cell.
+    pub artifacts: Vec<(usize, Artifact)>,
+}
+
+fn motion_name(m: &Motion) -> &'static str {
+    match m {
+        Motion::RandomWalk => "random_walk",
+        Motion::Stationary => "stationary",
+        Motion::ReactiveAdversarial => "reactive_adversarial",
+        Motion::Matrix(_) => "matrix",
+    }
+}
+
+fn uniform(v: &[f64]) -> bool {
+    v.windows(2).all(|w| w[0] == w[1])
+}
+
+fn mean(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        0.0
+    } else {
+        v.iter().sum::<f64>() / v.len() as f64
+    }
+}
+
+/// Runs every cell of `exp`.
+pub fn run(
+    exp: &Experiment,
+    opts: &RunOptions,
+    obs: &dyn RunObserver,
+) -> anyhow::Result<RunOutput> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = opts.threads {
+        builder = builder.num_threads(t);
+    }
+    let pool = builder.build().context("cannot start worker threads")?;
+    pool.install(|| {
+        let mut out = RunOutput {
+            cells: Vec::new(),
+            timings: Vec::new(),
+            artifacts: Vec::new(),
+        };
+        for cell in &exp.cells {
+            let (r, t, a) = run_cell(cell, opts, obs)
+                .with_context(|| format!("cell {} ({})", cell.index, cell.label()))?;
+            obs.cell_finished(cell, &r);
+            out.cells.push(r);
+            out.timings.push(t);
+            out.artifacts.extend(a.into_iter().map(|x| (cell.index, x)));
+        }
+        Ok(out)
+    })
+}
+
+/// Runs one cell (in the current rayon pool).
+pub fn run_cell(
+    cell: &Cell,
+    opts: &RunOptions,
+    obs: &dyn RunObserver,
+) -> anyhow::Result<(CellResult, CellTiming, Vec<Artifact>)> {
+    let s = &cell.scenario;
+    let raw = &cell.raw;
+    let runs = raw.evaluation.runs;
+    let algo = raw.algorithm.build();
+    let t0 = Instant::now();
+    let prepared = algo.prepare(
+        s,
+        &PrepareContext {
+            seed: raw.seed,
+            cell_key: cell.key,
+        },
+    )?;
+    let prepare_seconds = t0.elapsed().as_secs_f64();
+
+    obs.cell_started(cell, runs);
+    let t1 = Instant::now();
+    let totals = montecarlo::evaluate(s, &prepared.policy, raw.seed, cell.key, runs, &|n| {
+        obs.episodes_done(n)
+    })?;
+    let mc_seconds = t1.elapsed().as_secs_f64();
+    let mc = McStats::from_totals(&totals, s.t_max, s.target.count);
+
+    let t2 = Instant::now();
+    let mut exact_skipped = None;
+    let exact: Option<ExactResult> = match (raw.evaluation.exact, prepared.policy.fixed_paths()) {
+        (Some(false), _) => {
+            exact_skipped = Some("evaluation.exact is false".to_string());
+            None
+        }
+        (Some(true), None) => anyhow::bail!("evaluation.exact is true but {} is not a fixed-path policy (exact evaluation needs a deterministic decentralised policy)", algo.name()),
+        (None, None) => {
+            exact_skipped = Some(format!("{} is not a fixed-path policy", algo.name()));
+            None
+        }
+        (required, Some(paths)) => match exact::evaluate(s, paths, &opts.exact_limits) {
+            Ok(e) => Some(e),
+            Err(e) if required.is_none() => {
+                exact_skipped = Some(e.to_string());
+                None
+            }
+            Err(e) => return Err(e.into()),
+        },
+    };
+    let exact_seconds = t2.elapsed().as_secs_f64();
+
+    let k = s.target.count;
+    let (rho_exec, rho_exec_per_robot, failure_schedule) = match &s.failure.in_execution {
+        ExecFailures::PerStep(p) => (Some(mean(p)), (!uniform(p)).then(|| p.clone()), None),
+        ExecFailures::Schedule(sch) => (None, None, Some(sch.clone())),
+    };
+    let pre = &s.failure.predeployment;
+    let result = CellResult {
+        cell: cell.index,
+        sweep: cell
+            .assignment
+            .iter()
+            .map(|(k, v)| (k.clone(), serde_json::to_value(v).unwrap_or_default()))
+            .collect(),
+        algorithm: algo.name().to_string(),
+        graph: s.graph.name().to_string(),
+        robots: s.num_robots(),
+        rho_pre: mean(pre),
+        rho_exec,
+        rho_pre_per_robot: (!uniform(pre)).then(|| pre.clone()),
+        rho_exec_per_robot,
+        failure_schedule,
+        failed_robots: s.failure.failed_robots,
+        capture: s.capture,
+        target_motion: motion_name(&s.target.motion),
+        targets: k,
+        t_max: s.t_max,
+        seed: raw.seed,
+        runs,
+        mean_capture_time: mc.mean_capture_time,
+        ci95_half_width: mc.ci95_half_width,
+        resiliency_score: mc.resiliency_score,
+        capture_rate: mc.capture_rate,
+        exact_mean_capture_time: exact
+            .as_ref()
+            .filter(|_| k == 1)
+            .map(|e| e.mean_capture_time),
+        exact_resiliency_score: exact
+            .as_ref()
+            .filter(|_| k == 1)
+            .map(|e| e.resiliency_score),
+        exact_capture_probability: exact.as_ref().map(|e| e.capture_probability),
+        mean_targets_captured: (k > 1).then_some(mc.mean_targets_captured),
+        targets_captured_ci95_half_width: if k > 1 {
+            mc.targets_captured_ci95_half_width
+        } else {
+            None
+        },
+        exact_mean_targets_captured: (k > 1)
+            .then(|| exact.as_ref().map(|e| e.mean_targets_captured)),
+        exact_skipped,
+        extras: prepared.extras,
+    };
+    let timing = CellTiming {
+        cell: cell.index,
+        prepare_seconds,
+        monte_carlo_seconds: mc_seconds,
+        exact_seconds,
+        robot_steps_per_second: if mc_seconds > 0.0 {
+            totals.robot_steps as f64 / mc_seconds
+        } else {
+            0.0
+        },
+    };
+    Ok((result, timing, prepared.artifacts))
+}

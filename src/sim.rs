@@ -1,0 +1,380 @@
+//! One episode, step by step, exactly as semantics.md orders it.
+//!
+//! [`Simulator::episode`] is the reference: at `t = 0` the target(s) start,
+//! pre-deployment failures strike and capture is checked; then for each
+//! `t = 1..=t_max`:
+//! 1. in-execution failures (independent per step, or the schedule);
+//! 2. the target(s) move (the reactive rule looks at the functioning
+//!    robots' positions at `t - 1`, after this step's failures);
+//! 3. functioning robots move (failed ones stay frozen);
+//! 4. capture: a functioning robot on the target's node (or, with
+//!    `node_or_swap`, swapping with it along an edge), or a stationary sensor
+//!    on it.
+//!
+//! The episode ends at `t_max`, when every target is caught, or when no robot
+//! functions and no sensor is left. Randomness comes from three streams per
+//! episode (target, failure, policy; see [`crate::rng`]), so an episode's
+//! outcome depends only on `(seed, cell, episode index)`.
+//!
+//! Fixed paths and closed-loop controllers share this one loop through the
+//! [`Mover`] trait; the loop is monomorphised for fixed paths, which is what
+//! makes the Monte Carlo fast.
+
+use crate::algo::{Controller, Policy};
+use crate::graph::{Graph, NodeId};
+use crate::model::target::sample_cdf;
+use crate::model::{CaptureRule, ExecFailures, Motion, Scenario};
+use crate::rng::{below, unit_f64, Bernoulli, Purpose, StreamFactory};
+use rand_chacha::ChaCha8Rng;
+
+/// The outcome of one episode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EpisodeOutcome {
+    /// `T`: the step of the (last) capture, or `t_max` if some target was not caught.
+    pub capture_time: u32,
+    /// How many targets were caught by `t_max`.
+    pub captured: u32,
+    /// Robot-steps simulated (functioning robots moved), for throughput figures.
+    pub robot_steps: u32,
+}
+
+/// A policy broke the rules of motion.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "robot {robot} at step {t}: the policy moved it from {from} to {to}, which are not adjacent"
+)]
+pub struct IllegalMove {
+    /// The robot.
+    pub robot: usize,
+    /// The step.
+    pub t: u32,
+    /// Label of its node at `t - 1`.
+    pub from: String,
+    /// Label of the node it was sent to.
+    pub to: String,
+}
+
+/// Moves the functioning robots one step.
+pub trait Mover {
+    /// Writes `next[i]` for every functioning robot `i` (bit `i` of `alive`);
+    /// `prev` holds everyone's node at `t - 1`; `next` starts as a copy of it.
+    fn advance(
+        &mut self,
+        t: u32,
+        alive: u64,
+        prev: &[NodeId],
+        next: &mut [NodeId],
+    ) -> Result<(), IllegalMove>;
+}
+
+/// Robots walking fixed paths (padded to `t_max + 1` nodes).
+pub struct PathMover<'a>(pub &'a [Vec<NodeId>]);
+
+impl Mover for PathMover<'_> {
+    #[inline(always)]
+    fn advance(
+        &mut self,
+        t: u32,
+        alive: u64,
+        _prev: &[NodeId],
+        next: &mut [NodeId],
+    ) -> Result<(), IllegalMove> {
+        let mut m = alive;
+        while m != 0 {
+            let i = m.trailing_zeros() as usize;
+            m &= m - 1;
+            next[i] = self.0[i][t as usize];
+        }
+        Ok(())
+    }
+}
+
+/// A closed-loop controller, with its moves checked against the graph.
+pub struct ControllerMover<'a> {
+    controller: Box<dyn Controller + 'a>,
+    graph: &'a Graph,
+    buf: Vec<NodeId>,
+}
+
+impl<'a> ControllerMover<'a> {
+    /// Wraps a controller for a team of `n` robots.
+    pub fn new(controller: Box<dyn Controller + 'a>, graph: &'a Graph, n: usize) -> Self {
+        ControllerMover {
+            controller,
+            graph,
+            buf: vec![0; n],
+        }
+    }
+}
+
+impl Mover for ControllerMover<'_> {
+    fn advance(
+        &mut self,
+        t: u32,
+        alive: u64,
+        prev: &[NodeId],
+        next: &mut [NodeId],
+    ) -> Result<(), IllegalMove> {
+        self.buf.copy_from_slice(prev);
+        self.controller.step(t, prev, &mut self.buf);
+        for i in 0..prev.len() {
+            if alive >> i & 1 == 1 {
+                let to = self.buf[i];
+                if to >= self.graph.num_nodes() || !self.graph.is_move(prev[i], to) {
+                    return Err(IllegalMove {
+                        robot: i,
+                        t,
+                        from: self.graph.label(prev[i]).to_string(),
+                        to: if to < self.graph.num_nodes() {
+                            self.graph.label(to).to_string()
+                        } else {
+                            format!("#{to}")
+                        },
+                    });
+                }
+                next[i] = to;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Reusable per-thread buffers of the episode loop.
+#[derive(Debug, Default, Clone)]
+pub struct Scratch {
+    pos: Vec<NodeId>,
+    prev: Vec<NodeId>,
+    targets: Vec<NodeId>,
+    prev_targets: Vec<NodeId>,
+    sensors: Vec<NodeId>,
+    robots: Vec<NodeId>,
+    choices: Vec<NodeId>,
+}
+
+/// Runs episodes of one scenario.
+pub struct Simulator<'a> {
+    s: &'a Scenario,
+    pre: Vec<Bernoulli>,
+    exec: Vec<Bernoulli>,
+    schedule: Vec<u32>,
+    any_exec: bool,
+    sensors: bool,
+    swap: bool,
+    target: StreamFactory,
+    failure: StreamFactory,
+    policy: StreamFactory,
+}
+
+impl<'a> Simulator<'a> {
+    /// A simulator for `scenario` whose streams derive from `(seed, cell)`.
+    pub fn new(s: &'a Scenario, seed: u64, cell: u64) -> Self {
+        let (exec, schedule) = match &s.failure.in_execution {
+            ExecFailures::PerStep(p) => {
+                (p.iter().map(|&p| Bernoulli::new(p)).collect(), Vec::new())
+            }
+            ExecFailures::Schedule(sch) => (vec![Bernoulli::new(0.0); s.num_robots()], sch.clone()),
+        };
+        let any_exec = exec.iter().any(|b: &Bernoulli| !b.is_never());
+        Simulator {
+            s,
+            pre: s
+                .failure
+                .predeployment
+                .iter()
+                .map(|&p| Bernoulli::new(p))
+                .collect(),
+            exec,
+            schedule,
+            any_exec,
+            sensors: s.failure.sensors(),
+            swap: s.capture == CaptureRule::NodeOrSwap,
+            target: StreamFactory::new(seed, cell, Purpose::Target),
+            failure: StreamFactory::new(seed, cell, Purpose::Failure),
+            policy: StreamFactory::new(seed, cell, Purpose::Policy),
+        }
+    }
+
+    /// Episode `ep` of `policy`.
+    pub fn run(
+        &self,
+        policy: &Policy,
+        ep: u64,
+        scratch: &mut Scratch,
+    ) -> Result<EpisodeOutcome, IllegalMove> {
+        match policy {
+            Policy::FixedPaths(paths) => self.episode(ep, &mut PathMover(paths), scratch),
+            Policy::Controller(f) => {
+                let c = f.start(self.policy_stream(ep));
+                let mut m = ControllerMover::new(c, &self.s.graph, self.s.num_robots());
+                self.episode(ep, &mut m, scratch)
+            }
+        }
+    }
+
+    /// The policy stream of episode `ep`.
+    pub fn policy_stream(&self, ep: u64) -> ChaCha8Rng {
+        self.policy.get(ep)
+    }
+
+    /// One episode with the given mover.
+    pub fn episode<M: Mover>(
+        &self,
+        ep: u64,
+        mover: &mut M,
+        sc: &mut Scratch,
+    ) -> Result<EpisodeOutcome, IllegalMove> {
+        let s = self.s;
+        let g = &*s.graph;
+        let n_robots = s.num_robots();
+        let k = s.target.count;
+        let mut trng = self.target.get(ep);
+        let mut frng = self.failure.get(ep);
+
+        sc.targets.clear();
+        for _ in 0..k {
+            sc.targets
+                .push(sample_cdf(&s.target.start_cdf, unit_f64(&mut trng)));
+        }
+        sc.pos.clear();
+        sc.pos.extend_from_slice(&s.starts);
+        sc.prev.clear();
+        sc.prev.extend_from_slice(&s.starts);
+        sc.sensors.clear();
+        let mut alive: u64 = if n_robots == 64 {
+            u64::MAX
+        } else {
+            (1u64 << n_robots) - 1
+        };
+        for (i, b) in self.pre.iter().enumerate() {
+            if b.sample(&mut frng) {
+                alive &= !(1u64 << i);
+                if self.sensors {
+                    sc.sensors.push(s.starts[i]);
+                }
+            }
+        }
+        let mut robot_steps = 0u32;
+        // t = 0: only the node rule can apply
+        self.capture(0, alive, false, sc);
+        if sc.targets.is_empty() {
+            return Ok(EpisodeOutcome {
+                capture_time: 0,
+                captured: k as u32,
+                robot_steps,
+            });
+        }
+        let mut next_sched = 0usize;
+        for t in 1..=s.t_max {
+            if alive == 0 && sc.sensors.is_empty() {
+                break;
+            }
+            // 1. in-execution failures
+            if self.any_exec {
+                let mut m = alive;
+                while m != 0 {
+                    let i = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    if self.exec[i].sample(&mut frng) {
+                        alive &= !(1u64 << i);
+                        if self.sensors {
+                            sc.sensors.push(sc.pos[i]);
+                        }
+                    }
+                }
+            }
+            if next_sched < self.schedule.len() && self.schedule[next_sched] == t {
+                next_sched += 1;
+                let count = alive.count_ones() as usize;
+                if count > 0 {
+                    let pick = below(&mut frng, count);
+                    let mut m = alive;
+                    for _ in 0..pick {
+                        m &= m - 1;
+                    }
+                    let i = m.trailing_zeros() as usize;
+                    alive &= !(1u64 << i);
+                    if self.sensors {
+                        sc.sensors.push(sc.pos[i]);
+                    }
+                }
+            }
+            // 2. the target(s) move
+            sc.prev_targets.clear();
+            sc.prev_targets.extend_from_slice(&sc.targets);
+            match &s.target.motion {
+                Motion::RandomWalk => {
+                    for e in sc.targets.iter_mut() {
+                        let nb = g.closed_neighbourhood(*e);
+                        *e = nb[below(&mut trng, nb.len())] as NodeId;
+                    }
+                }
+                Motion::Stationary => {}
+                Motion::Matrix(rows) => {
+                    for e in sc.targets.iter_mut() {
+                        let j = sample_cdf(&s.target.matrix_cdf[*e], unit_f64(&mut trng));
+                        *e = rows[*e][j].0;
+                    }
+                }
+                Motion::ReactiveAdversarial => {
+                    sc.robots.clear();
+                    let mut m = alive;
+                    while m != 0 {
+                        let i = m.trailing_zeros() as usize;
+                        m &= m - 1;
+                        sc.robots.push(sc.pos[i]);
+                    }
+                    for j in 0..sc.targets.len() {
+                        Motion::adversarial_choices(g, sc.targets[j], &sc.robots, &mut sc.choices);
+                        sc.targets[j] = if sc.choices.len() == 1 {
+                            sc.choices[0]
+                        } else {
+                            sc.choices[below(&mut trng, sc.choices.len())]
+                        };
+                    }
+                }
+            }
+            // 3. functioning robots move
+            sc.prev.copy_from_slice(&sc.pos);
+            mover.advance(t, alive, &sc.prev, &mut sc.pos)?;
+            robot_steps += alive.count_ones();
+            // 4. capture
+            self.capture(t, alive, self.swap, sc);
+            if sc.targets.is_empty() {
+                return Ok(EpisodeOutcome {
+                    capture_time: t,
+                    captured: k as u32,
+                    robot_steps,
+                });
+            }
+        }
+        Ok(EpisodeOutcome {
+            capture_time: s.t_max,
+            captured: (k - sc.targets.len()) as u32,
+            robot_steps,
+        })
+    }
+
+    /// Removes every target caught at this step.
+    #[inline(always)]
+    fn capture(&self, t: u32, alive: u64, swap: bool, sc: &mut Scratch) {
+        let mut j = sc.targets.len();
+        while j > 0 {
+            j -= 1;
+            let e = sc.targets[j];
+            let mut caught = sc.sensors.contains(&e);
+            let mut m = alive;
+            while !caught && m != 0 {
+                let i = m.trailing_zeros() as usize;
+                m &= m - 1;
+                caught = sc.pos[i] == e
+                    || (swap && t > 0 && sc.prev[i] == e && sc.pos[i] == sc.prev_targets[j]);
+            }
+            if caught {
+                sc.targets.swap_remove(j);
+                if swap {
+                    sc.prev_targets.swap_remove(j);
+                }
+            }
+        }
+    }
+}
