@@ -19,6 +19,7 @@
 //! number caught is `K` times one target's capture probability (each target's
 //! marginal is the single-target problem; captures do not interact).
 
+use crate::algo::ControllerFactory;
 use crate::graph::NodeId;
 use crate::model::{CaptureRule, ExecFailures, Motion, Scenario};
 use std::collections::HashMap;
@@ -69,6 +70,9 @@ pub enum ExactError {
     /// Paths do not match the scenario.
     #[error("{0}")]
     BadPaths(String),
+    /// The policy cannot be evaluated exactly under this failure model.
+    #[error("{0}")]
+    NotExact(String),
 }
 
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -366,4 +370,86 @@ fn capture_step(st: &mut States, mut pos: impl FnMut(usize) -> NodeId) -> f64 {
         .iter_mut()
         .map(|s| zero_caught(s, sensors, &mut pos))
         .sum()
+}
+
+/// Most robots for which alive sets are enumerated.
+pub const MAX_ENUMERATED_ROBOTS: usize = 16;
+
+/// The trajectory of a deterministic controller when only the robots of
+/// `alive` function (the others stay on their start nodes), `t = 0..=t_max`.
+pub fn rollout(s: &Scenario, factory: &dyn ControllerFactory, alive: u64) -> Result<Vec<Vec<NodeId>>, ExactError> {
+    let nr = s.num_robots();
+    let mut c = factory.start(crate::rng::stream(0, 0, crate::rng::Purpose::Policy, 0));
+    let mut pos = s.starts.clone();
+    let mut next = pos.clone();
+    let mut paths: Vec<Vec<NodeId>> = pos.iter().map(|&p| vec![p]).collect();
+    for t in 1..=s.t_max {
+        next.copy_from_slice(&pos);
+        c.step(t, &pos, &mut next);
+        for i in 0..nr {
+            if alive >> i & 1 == 1 {
+                if next[i] >= s.num_nodes() || !s.graph.is_move(pos[i], next[i]) {
+                    return Err(ExactError::BadPaths(format!("the controller moved robot {i} off the graph's edges at step {t}")));
+                }
+                pos[i] = next[i];
+            }
+            paths[i].push(pos[i]);
+        }
+    }
+    Ok(paths)
+}
+
+/// Exact evaluation of a deterministic closed-loop policy under
+/// pre-deployment failures: one rollout per alive set, each evaluated
+/// exactly with that set's robots certain to function, weighted by the
+/// set's probability (baselines.md section 0).
+pub fn evaluate_controller(s: &Scenario, factory: &dyn ControllerFactory, limits: &ExactLimits) -> Result<ExactResult, ExactError> {
+    if !factory.is_deterministic() {
+        return Err(ExactError::NotExact("the policy is stochastic".into()));
+    }
+    if s.failure.has_in_execution() {
+        return Err(ExactError::NotExact(
+            "a closed-loop policy reacts to in-execution failures, so it has no fixed paths; exact evaluation covers pre-deployment failures only".into(),
+        ));
+    }
+    let nr = s.num_robots();
+    if nr > MAX_ENUMERATED_ROBOTS {
+        return Err(ExactError::NotExact(format!("{nr} robots: exact evaluation of a closed-loop policy enumerates 2^N alive sets, N <= {MAX_ENUMERATED_ROBOTS}")));
+    }
+    let mut total = ExactResult {
+        mean_capture_time: 0.0,
+        capture_probability: 0.0,
+        resiliency_score: 0.0,
+        mean_targets_captured: 0.0,
+        capture_by_step: vec![0.0; s.t_max as usize + 1],
+        peak_states: 0,
+    };
+    for alive in 0..(1u64 << nr) {
+        let p: f64 = (0..nr)
+            .map(|i| {
+                let q = s.failure.predeployment[i];
+                if alive >> i & 1 == 1 {
+                    1.0 - q
+                } else {
+                    q
+                }
+            })
+            .product();
+        if p == 0.0 {
+            continue;
+        }
+        let paths = rollout(s, factory, alive)?;
+        let mut sub = s.clone();
+        sub.failure.predeployment = (0..nr).map(|i| if alive >> i & 1 == 1 { 0.0 } else { 1.0 }).collect();
+        let r = evaluate(&sub, &paths, limits)?;
+        total.mean_capture_time += p * r.mean_capture_time;
+        total.capture_probability += p * r.capture_probability;
+        for (a, b) in total.capture_by_step.iter_mut().zip(&r.capture_by_step) {
+            *a += p * b;
+        }
+        total.peak_states = total.peak_states.max(r.peak_states);
+    }
+    total.resiliency_score = total.mean_capture_time / s.t_max as f64;
+    total.mean_targets_captured = s.target.count as f64 * total.capture_probability;
+    Ok(total)
 }

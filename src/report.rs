@@ -22,14 +22,52 @@ struct ResultsFile<'a> {
 
 /// The bytes of results.json.
 pub fn results_json(exp: &Experiment, out: &RunOutput) -> String {
-    let mut s = serde_json::to_string_pretty(&ResultsFile {
+    let v = serde_json::to_value(ResultsFile {
         rmures_version: env!("CARGO_PKG_VERSION"),
         name: &exp.name,
         cells: &out.cells,
     })
     .expect("results serialise");
+    let mut s = String::new();
+    pretty(&v, 0, &mut s);
     s.push('\n');
     s
+}
+
+/// Pretty JSON with lists of scalars (paths, curves) kept on one line.
+pub fn pretty(v: &serde_json::Value, indent: usize, out: &mut String) {
+    use serde_json::Value;
+    let pad = |n: usize| "  ".repeat(n);
+    match v {
+        Value::Array(a) if a.iter().all(|x| !x.is_array() && !x.is_object()) => {
+            out.push_str(&serde_json::to_string(v).expect("json"));
+        }
+        Value::Array(a) if a.is_empty() => out.push_str("[]"),
+        Value::Array(a) => {
+            out.push_str("[\n");
+            for (i, x) in a.iter().enumerate() {
+                out.push_str(&pad(indent + 1));
+                pretty(x, indent + 1, out);
+                out.push_str(if i + 1 < a.len() { ",\n" } else { "\n" });
+            }
+            out.push_str(&pad(indent));
+            out.push(']');
+        }
+        Value::Object(m) if m.is_empty() => out.push_str("{}"),
+        Value::Object(m) => {
+            out.push_str("{\n");
+            for (i, (k, x)) in m.iter().enumerate() {
+                out.push_str(&pad(indent + 1));
+                out.push_str(&serde_json::to_string(k).expect("json"));
+                out.push_str(": ");
+                pretty(x, indent + 1, out);
+                out.push_str(if i + 1 < m.len() { ",\n" } else { "\n" });
+            }
+            out.push_str(&pad(indent));
+            out.push('}');
+        }
+        scalar => out.push_str(&serde_json::to_string(scalar).expect("json")),
+    }
 }
 
 fn opt(v: Option<f64>) -> String {

@@ -4,7 +4,7 @@
 //! The runner is the library form of `rmures run`; the CLI only adds a
 //! progress bar (through [`RunObserver`]) and writes the files.
 
-use crate::algo::{Artifact, PrepareContext};
+use crate::algo::{Artifact, Policy, PrepareContext};
 use crate::config::{Cell, Experiment};
 use crate::exact::{self, ExactLimits, ExactResult};
 use crate::model::{CaptureRule, ExecFailures, FailedRobots, Motion};
@@ -147,6 +147,8 @@ fn uniform(v: &[f64]) -> bool {
 fn mean(v: &[f64]) -> f64 {
     if v.is_empty() {
         0.0
+    } else if uniform(v) {
+        v[0]
     } else {
         v.iter().sum::<f64>() / v.len() as f64
     }
@@ -211,24 +213,22 @@ pub fn run_cell(
 
     let t2 = Instant::now();
     let mut exact_skipped = None;
-    let exact: Option<ExactResult> = match (raw.evaluation.exact, prepared.policy.fixed_paths()) {
-        (Some(false), _) => {
-            exact_skipped = Some("evaluation.exact is false".to_string());
-            None
-        }
-        (Some(true), None) => anyhow::bail!("evaluation.exact is true but {} is not a fixed-path policy (exact evaluation needs a deterministic decentralised policy)", algo.name()),
-        (None, None) => {
-            exact_skipped = Some(format!("{} is not a fixed-path policy", algo.name()));
-            None
-        }
-        (required, Some(paths)) => match exact::evaluate(s, paths, &opts.exact_limits) {
+    let exact: Option<ExactResult> = if raw.evaluation.exact == Some(false) {
+        exact_skipped = Some("evaluation.exact is false".to_string());
+        None
+    } else {
+        let attempt = match &prepared.policy {
+            Policy::FixedPaths(paths) => exact::evaluate(s, paths, &opts.exact_limits),
+            Policy::Controller(f) => exact::evaluate_controller(s, f.as_ref(), &opts.exact_limits),
+        };
+        match attempt {
             Ok(e) => Some(e),
-            Err(e) if required.is_none() => {
-                exact_skipped = Some(e.to_string());
+            Err(e) if raw.evaluation.exact.is_none() => {
+                exact_skipped = Some(format!("{}: {e}", algo.name()));
                 None
             }
-            Err(e) => return Err(e.into()),
-        },
+            Err(e) => anyhow::bail!("evaluation.exact is true, but {}: {e}", algo.name()),
+        }
     };
     let exact_seconds = t2.elapsed().as_secs_f64();
 

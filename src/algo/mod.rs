@@ -139,6 +139,13 @@ impl Policy {
 pub trait ControllerFactory: Send + Sync {
     /// A controller for one episode; `rng` is the episode's policy stream.
     fn start(&self, rng: ChaCha8Rng) -> Box<dyn Controller + '_>;
+    /// True if the controller never draws from its stream, so its moves are a
+    /// function of the positions alone (then, without in-execution failures,
+    /// it has one trajectory per alive set and can be evaluated exactly;
+    /// see [`crate::exact::evaluate_controller`]).
+    fn is_deterministic(&self) -> bool {
+        false
+    }
 }
 
 /// Chooses the team's moves step by step.
