@@ -442,9 +442,7 @@ fn nodes_from_edges(pairs: &[(Label, Label)]) -> Vec<Label> {
 /// Hollinger et al. are) is one undirected edge; the same row twice is an
 /// error. Nodes are numbered in order of first appearance.
 pub fn parse_edge_csv(name: &str, text: &str, depot: Option<Label>) -> Result<Graph, GraphError> {
-    let mut directed = std::collections::HashSet::new();
-    let mut pairs: Vec<(Label, Label)> = Vec::new();
-    let mut undirected = std::collections::HashSet::new();
+    let mut rows: Vec<(usize, Label, Label, String)> = Vec::new();
     for (i, raw) in text.lines().enumerate() {
         let line = raw.trim();
         if line.is_empty() || line.starts_with('#') {
@@ -457,24 +455,30 @@ pub fn parse_edge_csv(name: &str, text: &str, depot: Option<Label>) -> Result<Gr
                 message: format!("expected two comma-separated node labels, found `{line}`"),
             });
         }
-        let (a, b) = (Label::text(fields[0]), Label::text(fields[1]));
-        if i == 0 && !(a.as_int().is_some() && b.as_int().is_some()) && pairs.is_empty() {
-            continue; // a header row such as `Room,Connected_Room`
+        rows.push((i + 1, Label::text(fields[0]), Label::text(fields[1]), line.to_string()));
+    }
+    // A header row (`Room,Connected_Room`) names nothing that any edge uses.
+    if rows.len() > 1 {
+        let (_, a, b, _) = &rows[0];
+        let used = |l: &Label| rows[1..].iter().any(|(_, x, y, _)| x == l || y == l);
+        if !used(a) && !used(b) {
+            rows.remove(0);
         }
+    }
+    let mut directed = std::collections::HashSet::new();
+    let mut undirected = std::collections::HashSet::new();
+    let mut pairs: Vec<(Label, Label)> = Vec::new();
+    for (line, a, b, text) in rows {
         if a == b {
             return Err(GraphError::SelfLoop(a));
         }
         if !directed.insert((a.clone(), b.clone())) {
             return Err(GraphError::Csv {
-                line: i + 1,
-                message: format!("row `{line}` appears twice"),
+                line,
+                message: format!("row `{text}` appears twice"),
             });
         }
-        let key = if a <= b {
-            (a.clone(), b.clone())
-        } else {
-            (b.clone(), a.clone())
-        };
+        let key = if a <= b { (a.clone(), b.clone()) } else { (b.clone(), a.clone()) };
         if undirected.insert(key) {
             pairs.push((a, b));
         }

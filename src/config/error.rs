@@ -52,12 +52,22 @@ impl Problem {
     }
 }
 
-/// Removes serde_yaml's trailing " at line L column C" (we print it up front).
-fn strip_location(msg: &str) -> String {
-    match msg.rfind(" at line ") {
-        Some(i) if msg[i..].contains(" column ") => msg[..i].to_string(),
-        _ => msg.to_string(),
+/// Removes serde_yaml's " at line L column C" (we print the location up front).
+pub fn strip_location(msg: &str) -> String {
+    let mut out = msg.to_string();
+    while let Some(i) = out.find(" at line ") {
+        let rest = &out[i + " at line ".len()..];
+        let digits = |s: &str| s.find(|c: char| !c.is_ascii_digit()).unwrap_or(s.len());
+        let l = digits(rest);
+        let Some(after) = rest[l..].strip_prefix(" column ") else { break };
+        let c = digits(after);
+        if l == 0 || c == 0 {
+            break;
+        }
+        let end = i + " at line ".len() + l + " column ".len() + c;
+        out.replace_range(i..end, "");
     }
+    out
 }
 
 impl fmt::Display for Problem {

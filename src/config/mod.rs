@@ -96,19 +96,25 @@ pub fn read_text_file(path: &Path) -> Result<String, String> {
 
 /// Parses YAML text as an experiment (stage one only), for tests and tools.
 pub fn parse_str(file: &str, text: &str) -> Result<RawExperiment, ConfigError> {
-    let v: Value = serde_yaml::from_str(text).map_err(|e| Problem::from_yaml(file, &e))?;
-    if v.is_null() {
-        return Err(Problem::new(file, "the file is empty: an experiment needs at least `graph`, `robots` and `algorithm` (see docs/yaml.md)").into());
+    match serde_yaml::from_str::<RawExperiment>(text) {
+        Ok(r) => Ok(r),
+        Err(e) => {
+            let v: Result<Value, _> = serde_yaml::from_str(text);
+            Err(match v {
+                Ok(Value::Null) => Problem::new(
+                    file,
+                    "the file is empty: an experiment needs at least `graph`, `robots` and `algorithm` (see docs/yaml.md)",
+                ),
+                Ok(v) if !v.is_mapping() => Problem::new(
+                    file,
+                    "expected a map of experiment fields (graph, robots, algorithm, ...) at the top level",
+                )
+                .at(Some(1), Some(1)),
+                _ => Problem::from_yaml(file, &e),
+            }
+            .into())
+        }
     }
-    if !v.is_mapping() {
-        return Err(Problem::new(
-            file,
-            "expected a map of experiment fields (graph, robots, algorithm, ...) at the top level",
-        )
-        .at(Some(1), Some(1))
-        .into());
-    }
-    Ok(serde_yaml::from_str::<RawExperiment>(text).map_err(|e| Problem::from_yaml(file, &e))?)
 }
 
 /// Loads and checks an experiment file with `--set` overrides applied in order.
@@ -228,8 +234,9 @@ pub fn load_text(
                     .or(assignment.first().map(|(k, _)| k.as_str()))
                     .unwrap_or("");
                 problems.push(
-                    Problem::new(file, format!("sweep cell {index} ({label}): {}", strip(&e)))
-                        .at(sweep_line(text, key), None),
+                    Problem::new(file, format!("sweep `{key}`: {}", strip(&e)))
+                        .at(sweep_line(text, key), None)
+                        .note(format!("in sweep cell {index} ({label})")),
                 );
                 continue;
             }
@@ -303,11 +310,7 @@ pub fn load_text(
 }
 
 fn strip(e: &serde_yaml::Error) -> String {
-    let s = e.to_string();
-    match s.rfind(" at line ") {
-        Some(i) => s[..i].to_string(),
-        None => s,
-    }
+    error::strip_location(&e.to_string())
 }
 
 /// The line of a sweep key (`sweep:` then the key), or of the swept field itself.

@@ -149,7 +149,7 @@ pub fn scenario(raw: &RawExperiment, graph: Arc<Graph>) -> Result<Scenario, Vec<
             }
             let sum: f64 = p.iter().sum();
             if ok && (sum - 1.0).abs() > SUM_TOLERANCE {
-                c.push("target.start.weights", format!("weights sum to {sum}, not 1 (within {SUM_TOLERANCE}); they are not renormalised"));
+                c.push("target.start.weights", format!("weights sum to {sum}, not 1 (within {SUM_TOLERANCE:e}); they are not renormalised"));
                 ok = false;
             }
             ok.then_some(p)
@@ -189,7 +189,7 @@ pub fn scenario(raw: &RawExperiment, graph: Arc<Graph>) -> Result<Scenario, Vec<
                     sum += p;
                 }
                 if (sum - 1.0).abs() > SUM_TOLERANCE {
-                    c.push(&path, format!("row {ul} sums to {sum}, not 1 (within {SUM_TOLERANCE}); rows are not renormalised"));
+                    c.push(&path, format!("row {ul} sums to {sum}, not 1 (within {SUM_TOLERANCE:e}); rows are not renormalised"));
                     ok = false;
                 }
                 table[u] = Some(entries);

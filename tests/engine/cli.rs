@@ -1,0 +1,92 @@
+//! The `rmures` binary: what a user sees.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn rmures() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_rmures"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rmures-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const EXP: &str = "name: cli\ngraph: {nodes: [1, 2, 3], edges: [[1, 2], [2, 3]]}\nrobots: {count: 2, start: [1, 1]}\ntarget: {motion: random_walk, start: {weights: {2: 0.5, 3: 0.5}}, count: 1}\nfailure: {predeployment: [0.1, 0.2], in_execution: [0.05, 0.0], failed_robots: withdraw}\nalgorithm: {fixed_paths: {paths: [[1, 2, 3], [1, 1, 2]]}}\nevaluation: {runs: 20000, exact: true}\n";
+
+#[test]
+fn run_writes_results_csv_and_the_resolved_config() {
+    let d = scratch("run");
+    std::fs::write(d.join("e.yaml"), EXP).unwrap();
+    let out = rmures().args(["run", "e.yaml", "--out", "o", "--threads", "2"]).current_dir(&d).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let table = String::from_utf8(out.stdout).unwrap();
+    assert!(table.contains("fixed_paths") && table.contains("RS exact"), "{table}");
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("o/results.json")).unwrap()).unwrap();
+    let cell = &json["cells"][0];
+    for key in [
+        "algorithm", "graph", "robots", "rho_pre", "rho_exec", "t_max", "runs", "mean_capture_time", "ci95_half_width",
+        "resiliency_score", "capture_rate", "exact_mean_capture_time", "exact_resiliency_score", "exact_capture_probability",
+    ] {
+        assert!(!cell[key].is_null(), "{key} missing in {cell}");
+    }
+    assert_eq!(cell["robots"], 2);
+    assert!(std::fs::read_to_string(d.join("o/results.csv")).unwrap().lines().count() == 2);
+    // the resolved config reruns to the same results.json, byte for byte
+    let first = std::fs::read(d.join("o/results.json")).unwrap();
+    let again = rmures().args(["run", "o/config.yaml", "--out", "o2", "-q"]).current_dir(&d).output().unwrap();
+    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    assert_eq!(first, std::fs::read(d.join("o2/results.json")).unwrap());
+    let one = rmures().args(["run", "e.yaml", "--out", "o3", "-q", "--threads", "1"]).current_dir(&d).output().unwrap();
+    assert!(one.status.success());
+    assert_eq!(first, std::fs::read(d.join("o3/results.json")).unwrap());
+}
+
+#[test]
+fn a_bad_file_fails_with_its_location_and_writes_nothing() {
+    let d = scratch("bad");
+    std::fs::write(d.join("e.yaml"), EXP.replace("[0.1, 0.2]", "[0.1, 2.0]")).unwrap();
+    let out = rmures().args(["run", "e.yaml", "--out", "o"]).current_dir(&d).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.starts_with("error: e.yaml:5:"), "{err}");
+    assert!(err.contains("probability must be in [0, 1]"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(!d.join("o").exists(), "output written for a bad file");
+}
+
+#[test]
+fn validate_prints_the_resolved_config_and_cell_count() {
+    let d = scratch("validate");
+    std::fs::write(d.join("e.yaml"), format!("{EXP}sweep: {{robots.count: [2], failure.predeployment: [0.1, 0.3]}}\n").replace("[0.1, 0.2]", "0.1")).unwrap();
+    let out = rmures().args(["validate", "e.yaml", "--set", "seed=4"]).current_dir(&d).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("seed: 4") && text.contains("valid, 2 cells"), "{text}");
+    let out = rmures().args(["validate", "e.yaml", "--set", "nonsense"]).current_dir(&d).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn graph_describes_and_exports_dot() {
+    let out = rmures().args(["graph", "museum"]).output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("nodes:     70") && text.contains("edges:     93") && text.contains("depot:     1"), "{text}");
+    let out = rmures().args(["graph", "office", "--dot"]).output().unwrap();
+    let dot = String::from_utf8(out.stdout).unwrap();
+    assert!(dot.starts_with("graph \"office\" {") && dot.matches(" -- ").count() == 65, "{dot}");
+    let out = rmures().args(["graph", "nowhere"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn help_teaches_with_examples() {
+    let out = rmures().arg("--help").output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("Examples:") && text.contains("rmures run experiments/quickstart.yaml"), "{text}");
+    let out = rmures().args(["run", "--help"]).output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("--set") && text.contains("--threads"), "{text}");
+}
