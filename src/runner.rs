@@ -202,6 +202,7 @@ pub fn run_cell(
         },
     )?;
     let prepare_seconds = t0.elapsed().as_secs_f64();
+    tracing::info!(cell = cell.index, assignment = %cell.label(), algorithm = algo.name(), prepare_seconds, "policy ready");
 
     obs.cell_started(cell, runs);
     let t1 = Instant::now();
@@ -231,6 +232,7 @@ pub fn run_cell(
         }
     };
     let exact_seconds = t2.elapsed().as_secs_f64();
+    tracing::info!(cell = cell.index, mc_seconds, exact_seconds, mean_capture_time = mc.mean_capture_time, "cell evaluated");
 
     let k = s.target.count;
     let (rho_exec, rho_exec_per_robot, failure_schedule) = match &s.failure.in_execution {

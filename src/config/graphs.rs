@@ -47,6 +47,28 @@ fn find_path(ctx: &GraphContext, p: &str) -> PathBuf {
     }
 }
 
+/// Rewrites relative graph paths in `spec` as absolute ones, so a resolved
+/// config written elsewhere still finds its graph.
+pub fn absolutize(spec: &mut GraphSpec, ctx: &GraphContext) {
+    let fix = |p: &mut String| {
+        if let Ok(abs) = find_path(ctx, p).canonicalize() {
+            *p = abs.display().to_string();
+        }
+    };
+    match spec {
+        GraphSpec::Name(n) if !BUILTIN.iter().any(|(b, _)| b == n) => fix(n),
+        GraphSpec::Name(_) => {}
+        GraphSpec::Map(m) => {
+            if let Some(f) = m.file.as_mut() {
+                fix(f);
+            }
+            if let Some(f) = m.csv.as_mut() {
+                fix(f);
+            }
+        }
+    }
+}
+
 /// Loads a graph YAML file (also used for the built-ins, with `name` as the file).
 pub fn parse_graph_yaml(file: &str, text: &str, fallback: &str) -> Result<Graph, Problem> {
     let gf: GraphFile = serde_yaml::from_str(text).map_err(|e| Problem::from_yaml(file, &e))?;

@@ -292,7 +292,9 @@ pub fn load_text(
         }
     }
     problems.finish()?;
-    let name = base.name.clone().unwrap_or_else(|| stem.to_string());
+    let mut resolved = base;
+    graphs::absolutize(&mut resolved.graph, &ctx);
+    let name = resolved.name.clone().unwrap_or_else(|| stem.to_string());
     if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
         return Err(Problem::new(
             file,
@@ -301,10 +303,11 @@ pub fn load_text(
         .at(line_of(text, "name"), None)
         .into());
     }
+    tracing::debug!(file, cells = cells.len(), "experiment loaded");
     Ok(Experiment {
         name,
         file: file.to_string(),
-        resolved: base,
+        resolved,
         cells,
     })
 }
