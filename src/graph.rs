@@ -455,7 +455,12 @@ pub fn parse_edge_csv(name: &str, text: &str, depot: Option<Label>) -> Result<Gr
                 message: format!("expected two comma-separated node labels, found `{line}`"),
             });
         }
-        rows.push((i + 1, Label::text(fields[0]), Label::text(fields[1]), line.to_string()));
+        rows.push((
+            i + 1,
+            Label::text(fields[0]),
+            Label::text(fields[1]),
+            line.to_string(),
+        ));
     }
     // A header row (`Room,Connected_Room`) names nothing that any edge uses.
     if rows.len() > 1 {
@@ -478,7 +483,11 @@ pub fn parse_edge_csv(name: &str, text: &str, depot: Option<Label>) -> Result<Gr
                 message: format!("row `{text}` appears twice"),
             });
         }
-        let key = if a <= b { (a.clone(), b.clone()) } else { (b.clone(), a.clone()) };
+        let key = if a <= b {
+            (a.clone(), b.clone())
+        } else {
+            (b.clone(), a.clone())
+        };
         if undirected.insert(key) {
             pairs.push((a, b));
         }

@@ -232,7 +232,13 @@ pub fn run_cell(
         }
     };
     let exact_seconds = t2.elapsed().as_secs_f64();
-    tracing::info!(cell = cell.index, mc_seconds, exact_seconds, mean_capture_time = mc.mean_capture_time, "cell evaluated");
+    tracing::info!(
+        cell = cell.index,
+        mc_seconds,
+        exact_seconds,
+        mean_capture_time = mc.mean_capture_time,
+        "cell evaluated"
+    );
 
     let k = s.target.count;
     let (rho_exec, rho_exec_per_robot, failure_schedule) = match &s.failure.in_execution {

@@ -11,9 +11,12 @@
 //! [`AlgorithmSpec`], and never touch the engine.
 
 mod fixed_paths;
+pub mod milp;
+pub mod planner;
 mod random_walk;
 
 pub use fixed_paths::{FixedPathsAlgorithm, FixedPathsParams};
+pub use milp::{MilpAlgorithm, MilpParams};
 pub use random_walk::{RandomWalkAlgorithm, RandomWalkParams};
 
 use crate::config::tagged::{params_or_default, Tagged};
@@ -31,14 +34,17 @@ pub enum AlgorithmSpec {
     FixedPaths(FixedPathsParams),
     /// Searchers that move uniformly at random.
     RandomWalk(RandomWalkParams),
+    /// Receding-horizon MILP planner (Asfora et al. 2020), HiGHS.
+    Milp(MilpParams),
 }
 
 impl Tagged for AlgorithmSpec {
     const WHAT: &'static str = "an algorithm";
-    const NAMES: &'static [&'static str] = &["fixed_paths", "random_walk"];
+    const NAMES: &'static [&'static str] = &["fixed_paths", "random_walk", "milp"];
     fn from_name(name: &str) -> Option<Self> {
         match name {
             "random_walk" => Some(AlgorithmSpec::RandomWalk(RandomWalkParams::default())),
+            "milp" => Some(AlgorithmSpec::Milp(MilpParams::default())),
             _ => None,
         }
     }
@@ -46,6 +52,7 @@ impl Tagged for AlgorithmSpec {
         Ok(match name {
             "fixed_paths" => AlgorithmSpec::FixedPaths(map.next_value()?),
             "random_walk" => AlgorithmSpec::RandomWalk(params_or_default(map)?),
+            "milp" => AlgorithmSpec::Milp(params_or_default(map)?),
             other => return Err(serde::de::Error::unknown_variant(other, Self::NAMES)),
         })
     }
@@ -58,6 +65,7 @@ impl Serialize for AlgorithmSpec {
         match self {
             AlgorithmSpec::FixedPaths(p) => single_entry(s, "fixed_paths", p),
             AlgorithmSpec::RandomWalk(p) => single_entry(s, "random_walk", p),
+            AlgorithmSpec::Milp(p) => single_entry(s, "milp", p),
         }
     }
 }
@@ -68,6 +76,7 @@ impl AlgorithmSpec {
         match self {
             AlgorithmSpec::FixedPaths(p) => Box::new(FixedPathsAlgorithm(p.clone())),
             AlgorithmSpec::RandomWalk(p) => Box::new(RandomWalkAlgorithm(p.clone())),
+            AlgorithmSpec::Milp(p) => Box::new(MilpAlgorithm(p.clone())),
         }
     }
     /// The algorithm's name as results.json writes it.

@@ -59,7 +59,9 @@ pub fn strip_location(msg: &str) -> String {
         let rest = &out[i + " at line ".len()..];
         let digits = |s: &str| s.find(|c: char| !c.is_ascii_digit()).unwrap_or(s.len());
         let l = digits(rest);
-        let Some(after) = rest[l..].strip_prefix(" column ") else { break };
+        let Some(after) = rest[l..].strip_prefix(" column ") else {
+            break;
+        };
         let c = digits(after);
         if l == 0 || c == 0 {
             break;

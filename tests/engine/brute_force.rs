@@ -76,13 +76,23 @@ impl Brute<'_> {
 
     fn target_moves(&self, e: NodeId, alive: &[bool], t: u32) -> Vec<(NodeId, f64)> {
         let g = &self.s.graph;
-        let closed: Vec<NodeId> = g.closed_neighbourhood(e).iter().map(|&v| v as NodeId).collect();
+        let closed: Vec<NodeId> = g
+            .closed_neighbourhood(e)
+            .iter()
+            .map(|&v| v as NodeId)
+            .collect();
         match &self.s.target.motion {
-            Motion::RandomWalk => closed.iter().map(|&v| (v, 1.0 / closed.len() as f64)).collect(),
+            Motion::RandomWalk => closed
+                .iter()
+                .map(|&v| (v, 1.0 / closed.len() as f64))
+                .collect(),
             Motion::Stationary => vec![(e, 1.0)],
             Motion::Matrix(rows) => rows[e].clone(),
             Motion::ReactiveAdversarial => {
-                let robots: Vec<NodeId> = (0..alive.len()).filter(|&i| alive[i]).map(|i| self.pos(i, t - 1)).collect();
+                let robots: Vec<NodeId> = (0..alive.len())
+                    .filter(|&i| alive[i])
+                    .map(|i| self.pos(i, t - 1))
+                    .collect();
                 if robots.is_empty() {
                     return vec![(e, 1.0)];
                 }
@@ -114,7 +124,9 @@ impl Brute<'_> {
                     || (0..now.len()).any(|i| {
                         now[i]
                             && (self.pos(i, t) == v
-                                || (self.s.capture == CaptureRule::NodeOrSwap && self.pos(i, t - 1) == v && self.pos(i, t) == e))
+                                || (self.s.capture == CaptureRule::NodeOrSwap
+                                    && self.pos(i, t - 1) == v
+                                    && self.pos(i, t) == e))
                     });
                 if caught {
                     self.finish(p, Some(t));
@@ -142,8 +154,16 @@ impl Brute<'_> {
                 if prob == 0.0 {
                     continue;
                 }
-                let sensors: Vec<NodeId> = if sensor_mode { (0..n).filter(|&i| !alive[i]).map(|i| self.s.starts[i]).collect() } else { Vec::new() };
-                let caught = sensors.contains(&e0) || (0..n).any(|i| alive[i] && self.pos(i, 0) == e0);
+                let sensors: Vec<NodeId> = if sensor_mode {
+                    (0..n)
+                        .filter(|&i| !alive[i])
+                        .map(|i| self.s.starts[i])
+                        .collect()
+                } else {
+                    Vec::new()
+                };
+                let caught =
+                    sensors.contains(&e0) || (0..n).any(|i| alive[i] && self.pos(i, 0) == e0);
                 if caught {
                     self.finish(prob, Some(0));
                 } else {

@@ -20,26 +20,68 @@ const EXP: &str = "name: cli\ngraph: {nodes: [1, 2, 3], edges: [[1, 2], [2, 3]]}
 fn run_writes_results_csv_and_the_resolved_config() {
     let d = scratch("run");
     std::fs::write(d.join("e.yaml"), EXP).unwrap();
-    let out = rmures().args(["run", "e.yaml", "--out", "o", "--threads", "2"]).current_dir(&d).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = rmures()
+        .args(["run", "e.yaml", "--out", "o", "--threads", "2"])
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let table = String::from_utf8(out.stdout).unwrap();
-    assert!(table.contains("fixed_paths") && table.contains("RS exact"), "{table}");
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("o/results.json")).unwrap()).unwrap();
+    assert!(
+        table.contains("fixed_paths") && table.contains("RS exact"),
+        "{table}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("o/results.json")).unwrap()).unwrap();
     let cell = &json["cells"][0];
     for key in [
-        "algorithm", "graph", "robots", "rho_pre", "rho_exec", "t_max", "runs", "mean_capture_time", "ci95_half_width",
-        "resiliency_score", "capture_rate", "exact_mean_capture_time", "exact_resiliency_score", "exact_capture_probability",
+        "algorithm",
+        "graph",
+        "robots",
+        "rho_pre",
+        "rho_exec",
+        "t_max",
+        "runs",
+        "mean_capture_time",
+        "ci95_half_width",
+        "resiliency_score",
+        "capture_rate",
+        "exact_mean_capture_time",
+        "exact_resiliency_score",
+        "exact_capture_probability",
     ] {
         assert!(!cell[key].is_null(), "{key} missing in {cell}");
     }
     assert_eq!(cell["robots"], 2);
-    assert!(std::fs::read_to_string(d.join("o/results.csv")).unwrap().lines().count() == 2);
+    assert!(
+        std::fs::read_to_string(d.join("o/results.csv"))
+            .unwrap()
+            .lines()
+            .count()
+            == 2
+    );
     // the resolved config reruns to the same results.json, byte for byte
     let first = std::fs::read(d.join("o/results.json")).unwrap();
-    let again = rmures().args(["run", "o/config.yaml", "--out", "o2", "-q"]).current_dir(&d).output().unwrap();
-    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    let again = rmures()
+        .args(["run", "o/config.yaml", "--out", "o2", "-q"])
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
     assert_eq!(first, std::fs::read(d.join("o2/results.json")).unwrap());
-    let one = rmures().args(["run", "e.yaml", "--out", "o3", "-q", "--threads", "1"]).current_dir(&d).output().unwrap();
+    let one = rmures()
+        .args(["run", "e.yaml", "--out", "o3", "-q", "--threads", "1"])
+        .current_dir(&d)
+        .output()
+        .unwrap();
     assert!(one.status.success());
     assert_eq!(first, std::fs::read(d.join("o3/results.json")).unwrap());
 }
@@ -48,7 +90,11 @@ fn run_writes_results_csv_and_the_resolved_config() {
 fn a_bad_file_fails_with_its_location_and_writes_nothing() {
     let d = scratch("bad");
     std::fs::write(d.join("e.yaml"), EXP.replace("[0.1, 0.2]", "[0.1, 2.0]")).unwrap();
-    let out = rmures().args(["run", "e.yaml", "--out", "o"]).current_dir(&d).output().unwrap();
+    let out = rmures()
+        .args(["run", "e.yaml", "--out", "o"])
+        .current_dir(&d)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(err.starts_with("error: e.yaml:5:"), "{err}");
@@ -60,12 +106,32 @@ fn a_bad_file_fails_with_its_location_and_writes_nothing() {
 #[test]
 fn validate_prints_the_resolved_config_and_cell_count() {
     let d = scratch("validate");
-    std::fs::write(d.join("e.yaml"), format!("{EXP}sweep: {{robots.count: [2], failure.predeployment: [0.1, 0.3]}}\n").replace("[0.1, 0.2]", "0.1")).unwrap();
-    let out = rmures().args(["validate", "e.yaml", "--set", "seed=4"]).current_dir(&d).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    std::fs::write(
+        d.join("e.yaml"),
+        format!("{EXP}sweep: {{robots.count: [2], failure.predeployment: [0.1, 0.3]}}\n")
+            .replace("[0.1, 0.2]", "0.1"),
+    )
+    .unwrap();
+    let out = rmures()
+        .args(["validate", "e.yaml", "--set", "seed=4"])
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("seed: 4") && text.contains("valid, 2 cells"), "{text}");
-    let out = rmures().args(["validate", "e.yaml", "--set", "nonsense"]).current_dir(&d).output().unwrap();
+    assert!(
+        text.contains("seed: 4") && text.contains("valid, 2 cells"),
+        "{text}"
+    );
+    let out = rmures()
+        .args(["validate", "e.yaml", "--set", "nonsense"])
+        .current_dir(&d)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
 
@@ -73,10 +139,21 @@ fn validate_prints_the_resolved_config_and_cell_count() {
 fn graph_describes_and_exports_dot() {
     let out = rmures().args(["graph", "museum"]).output().unwrap();
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("nodes:     70") && text.contains("edges:     93") && text.contains("depot:     1"), "{text}");
-    let out = rmures().args(["graph", "office", "--dot"]).output().unwrap();
+    assert!(
+        text.contains("nodes:     70")
+            && text.contains("edges:     93")
+            && text.contains("depot:     1"),
+        "{text}"
+    );
+    let out = rmures()
+        .args(["graph", "office", "--dot"])
+        .output()
+        .unwrap();
     let dot = String::from_utf8(out.stdout).unwrap();
-    assert!(dot.starts_with("graph \"office\" {") && dot.matches(" -- ").count() == 65, "{dot}");
+    assert!(
+        dot.starts_with("graph \"office\" {") && dot.matches(" -- ").count() == 65,
+        "{dot}"
+    );
     let out = rmures().args(["graph", "nowhere"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
@@ -85,8 +162,14 @@ fn graph_describes_and_exports_dot() {
 fn help_teaches_with_examples() {
     let out = rmures().arg("--help").output().unwrap();
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("Examples:") && text.contains("rmures run experiments/quickstart.yaml"), "{text}");
+    assert!(
+        text.contains("Examples:") && text.contains("rmures run experiments/quickstart.yaml"),
+        "{text}"
+    );
     let out = rmures().args(["run", "--help"]).output().unwrap();
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("--set") && text.contains("--threads"), "{text}");
+    assert!(
+        text.contains("--set") && text.contains("--threads"),
+        "{text}"
+    );
 }

@@ -5,7 +5,8 @@ use rmures::runner::{self, CellResult, RunOptions};
 
 /// Loads inline YAML as an experiment file would be.
 pub fn load(yaml: &str) -> Experiment {
-    config::load_text("test.yaml", yaml, ".".as_ref(), "test", &[]).unwrap_or_else(|e| panic!("{e}\n--- yaml:\n{yaml}"))
+    config::load_text("test.yaml", yaml, ".".as_ref(), "test", &[])
+        .unwrap_or_else(|e| panic!("{e}\n--- yaml:\n{yaml}"))
 }
 
 /// Loads with `--set` overrides.
@@ -16,7 +17,9 @@ pub fn load_with(yaml: &str, sets: &[&str]) -> Result<Experiment, config::Config
 
 /// Runs every cell.
 pub fn run(yaml: &str) -> Vec<CellResult> {
-    runner::run(&load(yaml), &RunOptions::default(), &()).expect("run").cells
+    runner::run(&load(yaml), &RunOptions::default(), &())
+        .expect("run")
+        .cells
 }
 
 /// Runs and returns the only cell.
@@ -36,7 +39,10 @@ pub fn close(a: f64, b: f64, eps: f64) {
 #[track_caller]
 pub fn within_ci(mc: f64, half_width_95: f64, exact: f64, z: f64) {
     let sigma = half_width_95 / 1.96;
-    assert!((mc - exact).abs() <= z * sigma + 1e-9, "MC {mc} ± {half_width_95} vs exact {exact}");
+    assert!(
+        (mc - exact).abs() <= z * sigma + 1e-9,
+        "MC {mc} ± {half_width_95} vs exact {exact}"
+    );
 }
 
 use proptest::prelude::*;
@@ -60,12 +66,24 @@ impl Instance {
     /// The experiment file.
     pub fn yaml(&self, runs: u64) -> String {
         let nodes: Vec<String> = (1..=self.n).map(|v| v.to_string()).collect();
-        let edges: Vec<String> = self.edges.iter().map(|(a, b)| format!("[{}, {}]", a + 1, b + 1)).collect();
+        let edges: Vec<String> = self
+            .edges
+            .iter()
+            .map(|(a, b)| format!("[{}, {}]", a + 1, b + 1))
+            .collect();
         let starts: Vec<String> = self.starts.iter().map(|s| (s + 1).to_string()).collect();
         let paths: Vec<String> = self
             .paths
             .iter()
-            .map(|p| format!("[{}]", p.iter().map(|v| (v + 1).to_string()).collect::<Vec<_>>().join(", ")))
+            .map(|p| {
+                format!(
+                    "[{}]",
+                    p.iter()
+                        .map(|v| (v + 1).to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            })
             .collect();
         format!(
             "seed: 11\ngraph: {{nodes: [{}], edges: [{}]}}\nrobots: {{count: {}, start: [{}]}}\ntarget: {{motion: {}, start: {}, count: {}}}\nfailure: {}\ncapture: {}\nhorizon: {}\nalgorithm: {{fixed_paths: {{paths: [{}]}}}}\nevaluation: {{runs: {runs}, exact: true}}\n",
@@ -96,7 +114,13 @@ fn adjacency(n: usize, edges: &[(usize, usize)]) -> Vec<Vec<usize>> {
 /// Random small instances: connected graphs of 3-6 nodes, 1-3 robots,
 /// horizons 1-5, every target motion, start rule, failure model and mode.
 pub fn instances(max_robots: usize, max_t: u32) -> impl Strategy<Value = Instance> {
-    (3usize..=6, 1usize..=max_robots, 1u32..=max_t, any::<u64>(), 1usize..=2)
+    (
+        3usize..=6,
+        1usize..=max_robots,
+        1u32..=max_t,
+        any::<u64>(),
+        1usize..=2,
+    )
         .prop_map(move |(n, robots, t_max, bits, targets)| {
             let mut r = rmures::rng::stream(bits, 0, rmures::rng::Purpose::Setup, 0);
             let below = |r: &mut rand_chacha::ChaCha8Rng, k: usize| rmures::rng::below(r, k);
@@ -104,7 +128,11 @@ pub fn instances(max_robots: usize, max_t: u32) -> impl Strategy<Value = Instanc
             let mut edges: Vec<(usize, usize)> = (1..n).map(|i| (below(&mut r, i), i)).collect();
             for _ in 0..below(&mut r, n) {
                 let (a, b) = (below(&mut r, n), below(&mut r, n));
-                if a != b && !edges.iter().any(|&(x, y)| (x, y) == (a, b) || (y, x) == (a, b)) {
+                if a != b
+                    && !edges
+                        .iter()
+                        .any(|&(x, y)| (x, y) == (a, b) || (y, x) == (a, b))
+                {
                     edges.push((a, b));
                 }
             }
@@ -132,12 +160,17 @@ pub fn instances(max_robots: usize, max_t: u32) -> impl Strategy<Value = Instanc
                         .map(|v| {
                             let mut opts = adj[v].clone();
                             opts.push(v);
-                            let w: Vec<f64> = opts.iter().map(|_| (below(&mut r, 4)) as f64).collect();
+                            let w: Vec<f64> =
+                                opts.iter().map(|_| (below(&mut r, 4)) as f64).collect();
                             let total: f64 = w.iter().sum();
                             let entries: Vec<String> = if total == 0.0 {
                                 vec![format!("{}: 1", v + 1)]
                             } else {
-                                opts.iter().zip(&w).filter(|(_, &x)| x > 0.0).map(|(u, x)| format!("{}: {}", u + 1, x / total)).collect()
+                                opts.iter()
+                                    .zip(&w)
+                                    .filter(|(_, &x)| x > 0.0)
+                                    .map(|(u, x)| format!("{}: {}", u + 1, x / total))
+                                    .collect()
                             };
                             format!("{}: {{{}}}", v + 1, entries.join(", "))
                         })
@@ -147,27 +180,72 @@ pub fn instances(max_robots: usize, max_t: u32) -> impl Strategy<Value = Instanc
             };
             let start = match below(&mut r, 3) {
                 0 => "uniform".to_string(),
-                1 => format!("{{uniform_over: [{}, {}]}}", 1 + below(&mut r, n / 2), n / 2 + 1 + below(&mut r, n - n / 2)),
+                1 => format!(
+                    "{{uniform_over: [{}, {}]}}",
+                    1 + below(&mut r, n / 2),
+                    n / 2 + 1 + below(&mut r, n - n / 2)
+                ),
                 _ => {
                     let w: Vec<f64> = (0..n).map(|_| 1.0 + below(&mut r, 3) as f64).collect();
                     let total: f64 = w.iter().sum();
-                    format!("{{weights: {{{}}}}}", w.iter().enumerate().map(|(v, x)| format!("{}: {}", v + 1, x / total)).collect::<Vec<_>>().join(", "))
+                    format!(
+                        "{{weights: {{{}}}}}",
+                        w.iter()
+                            .enumerate()
+                            .map(|(v, x)| format!("{}: {}", v + 1, x / total))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
                 }
             };
             let probs = |r: &mut rand_chacha::ChaCha8Rng, scale: f64| -> String {
-                let v: Vec<String> = (0..robots).map(|_| format!("{:.3}", unit(r) * scale)).collect();
+                let v: Vec<String> = (0..robots)
+                    .map(|_| format!("{:.3}", unit(r) * scale))
+                    .collect();
                 format!("[{}]", v.join(", "))
             };
-            let mode = if below(&mut r, 2) == 0 { "withdraw" } else { "stationary_sensor" };
+            let mode = if below(&mut r, 2) == 0 {
+                "withdraw"
+            } else {
+                "stationary_sensor"
+            };
             let failure = match below(&mut r, 3) {
-                0 => format!("{{predeployment: {}, failed_robots: {mode}}}", probs(&mut r, 0.6)),
-                1 => format!("{{predeployment: {}, in_execution: {}, failed_robots: {mode}}}", probs(&mut r, 0.4), probs(&mut r, 0.4)),
+                0 => format!(
+                    "{{predeployment: {}, failed_robots: {mode}}}",
+                    probs(&mut r, 0.6)
+                ),
+                1 => format!(
+                    "{{predeployment: {}, in_execution: {}, failed_robots: {mode}}}",
+                    probs(&mut r, 0.4),
+                    probs(&mut r, 0.4)
+                ),
                 _ => {
-                    let steps: Vec<String> = (1..=t_max).filter(|_| below(&mut r, 3) == 0).map(|t| t.to_string()).collect();
-                    format!("{{in_execution: {{schedule: [{}]}}, failed_robots: {mode}}}", steps.join(", "))
+                    let steps: Vec<String> = (1..=t_max)
+                        .filter(|_| below(&mut r, 3) == 0)
+                        .map(|t| t.to_string())
+                        .collect();
+                    format!(
+                        "{{in_execution: {{schedule: [{}]}}, failed_robots: {mode}}}",
+                        steps.join(", ")
+                    )
                 }
             };
-            let capture = if below(&mut r, 2) == 0 { "node" } else { "node_or_swap" };
-            Instance { n, edges, starts, paths, motion, start, failure, capture, t_max, targets }
+            let capture = if below(&mut r, 2) == 0 {
+                "node"
+            } else {
+                "node_or_swap"
+            };
+            Instance {
+                n,
+                edges,
+                starts,
+                paths,
+                motion,
+                start,
+                failure,
+                capture,
+                t_max,
+                targets,
+            }
         })
 }

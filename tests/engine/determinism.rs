@@ -9,7 +9,15 @@ const EXP: &str = "name: det\nseed: 5\ngraph: museum\nrobots: {count: 3}\nfailur
 
 fn json(yaml: &str, threads: usize) -> String {
     let exp = load(yaml);
-    let out = runner::run(&exp, &RunOptions { threads: Some(threads), ..Default::default() }, &()).unwrap();
+    let out = runner::run(
+        &exp,
+        &RunOptions {
+            threads: Some(threads),
+            ..Default::default()
+        },
+        &(),
+    )
+    .unwrap();
     results_json(&exp, &out)
 }
 
@@ -19,7 +27,10 @@ fn results_are_identical_across_reruns_and_thread_counts() {
     assert_eq!(one, json(EXP, 1), "rerun differs");
     assert_eq!(one, json(EXP, 2), "1 vs 2 threads differ");
     assert_eq!(one, json(EXP, 3), "1 vs 3 threads differ");
-    assert!(!one.contains("seconds"), "results.json must hold no timings");
+    assert!(
+        !one.contains("seconds"),
+        "results.json must hold no timings"
+    );
 }
 
 #[test]
@@ -40,9 +51,19 @@ fn a_cell_does_not_depend_on_the_other_cells() {
     let cell = |yaml: &str, motion: &str| {
         let exp = load(yaml);
         let out = runner::run(&exp, &RunOptions::default(), &()).unwrap();
-        out.cells.into_iter().find(|c| c.target_motion == motion).unwrap().mean_capture_time
+        out.cells
+            .into_iter()
+            .find(|c| c.target_motion == motion)
+            .unwrap()
+            .mean_capture_time
     };
     let both = cell(EXP, "reactive_adversarial");
-    let alone = cell(&EXP.replace("[random_walk, reactive_adversarial]", "[reactive_adversarial]"), "reactive_adversarial");
+    let alone = cell(
+        &EXP.replace(
+            "[random_walk, reactive_adversarial]",
+            "[reactive_adversarial]",
+        ),
+        "reactive_adversarial",
+    );
     assert_eq!(both, alone);
 }

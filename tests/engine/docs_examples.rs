@@ -25,11 +25,18 @@ fn yaml_blocks(md: &str) -> Vec<String> {
 fn the_yaml_reference_examples_run() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let md = std::fs::read_to_string(root.join("docs/yaml.md")).unwrap();
-    let blocks: Vec<String> = yaml_blocks(&md).into_iter().filter(|b| b.contains("algorithm:")).collect();
-    assert!(blocks.len() >= 5, "docs/yaml.md has too few runnable examples");
+    let blocks: Vec<String> = yaml_blocks(&md)
+        .into_iter()
+        .filter(|b| b.contains("algorithm:"))
+        .collect();
+    assert!(
+        blocks.len() >= 5,
+        "docs/yaml.md has too few runnable examples"
+    );
     let few: config::Override = "evaluation.runs=200".parse().unwrap();
     for b in blocks {
-        let exp = config::load_text("docs/yaml.md", &b, root, "doc", std::slice::from_ref(&few)).unwrap_or_else(|e| panic!("{e}\n{b}"));
+        let exp = config::load_text("docs/yaml.md", &b, root, "doc", std::slice::from_ref(&few))
+            .unwrap_or_else(|e| panic!("{e}\n{b}"));
         runner::run(&exp, &RunOptions::default(), &()).unwrap_or_else(|e| panic!("{e:#}\n{b}"));
     }
 }

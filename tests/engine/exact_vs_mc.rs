@@ -35,7 +35,10 @@ proptest! {
 #[test]
 fn exact_matches_monte_carlo_on_a_museum_plan() {
     let yaml = "graph: museum\nrobots: {count: 5}\nfailure: {predeployment: 0.2, in_execution: 0.01}\nalgorithm: {fixed_paths: {paths: [[1, 9, 10, 11, 28, 29, 34, 35, 36, 37], [1, 9, 10, 12, 16, 17, 13, 10, 18, 19], [1, 9, 10, 27, 49, 50, 52, 53, 56, 64], [1, 7, 6, 7, 8, 7, 1, 2, 3, 2, 4], [1, 9, 10, 20, 21, 22, 23, 24, 25, 26]]}}\nevaluation: {runs: 100000}\n";
-    let c = runner::run(&load(yaml), &RunOptions::default(), &()).unwrap().cells.remove(0);
+    let c = runner::run(&load(yaml), &RunOptions::default(), &())
+        .unwrap()
+        .cells
+        .remove(0);
     let e = c.exact_mean_capture_time.unwrap();
     super::common::within_ci(c.mean_capture_time, c.ci95_half_width.unwrap(), e, 4.0);
 }

@@ -56,8 +56,17 @@ fn in_execution_failure_strikes_before_the_move_and_is_permanent() {
         ));
         let s = (1.0 - rho) * (1.0 - rho);
         close(c.exact_capture_probability.unwrap(), s, 1e-12);
-        close(c.exact_mean_capture_time.unwrap(), 2.0 * s + 5.0 * (1.0 - s), 1e-12);
-        within_ci(c.capture_rate, 1.96 * (s * (1.0 - s) / 40000.0).sqrt(), s, 4.0);
+        close(
+            c.exact_mean_capture_time.unwrap(),
+            2.0 * s + 5.0 * (1.0 - s),
+            1e-12,
+        );
+        within_ci(
+            c.capture_rate,
+            1.96 * (s * (1.0 - s) / 40000.0).sqrt(),
+            s,
+            4.0,
+        );
     }
 }
 
@@ -119,10 +128,14 @@ fn an_in_execution_sensor_holds_its_last_node_from_the_step_it_fails() {
     let base = format!(
         "{LINE5}robots: {{count: 1, start: 1}}\ntarget: {{motion: {{matrix: {{1: {{1: 1}}, 2: {{1: 1}}, 3: {{3: 1}}, 4: {{4: 1}}, 5: {{5: 1}}}}}}, start: {{node: 2}}}}\nhorizon: 3\nalgorithm: {{fixed_paths: {{paths: [[1, 2, 3, 4]]}}}}\nevaluation: {{runs: 100}}\n"
     );
-    let sensor = run1(&format!("{base}failure: {{in_execution: 1, failed_robots: stationary_sensor}}\n"));
+    let sensor = run1(&format!(
+        "{base}failure: {{in_execution: 1, failed_robots: stationary_sensor}}\n"
+    ));
     assert_eq!(sensor.exact_mean_capture_time, Some(1.0));
     assert_eq!(sensor.mean_capture_time, 1.0);
-    let gone = run1(&format!("{base}failure: {{in_execution: 1, failed_robots: withdraw}}\n"));
+    let gone = run1(&format!(
+        "{base}failure: {{in_execution: 1, failed_robots: withdraw}}\n"
+    ));
     assert_eq!(gone.exact_capture_probability, Some(0.0));
 }
 
@@ -143,7 +156,12 @@ fn random_walk_target_is_uniform_over_neighbours_and_staying() {
         "{LINE5}robots: {{count: 1, start: 1}}\ntarget: {{motion: random_walk, start: {{node: 2}}}}\nhorizon: 1\nalgorithm: {{fixed_paths: {{paths: [[1]]}}}}\nevaluation: {{runs: 60000}}\n"
     ));
     close(c.exact_capture_probability.unwrap(), 1.0 / 3.0, 1e-12);
-    within_ci(c.capture_rate, 1.96 * (2.0 / 9.0 / 60000.0f64).sqrt(), 1.0 / 3.0, 4.0);
+    within_ci(
+        c.capture_rate,
+        1.96 * (2.0 / 9.0 / 60000.0f64).sqrt(),
+        1.0 / 3.0,
+        4.0,
+    );
 }
 
 #[test]
@@ -182,7 +200,11 @@ fn the_papers_start_distribution_avoids_the_depot_and_its_neighbours() {
         "{LINE5}robots: {{count: 1, start: 1}}\ntarget: {{motion: stationary}}\nhorizon: 4\nalgorithm: {{fixed_paths: {{paths: [[1, 2, 3]]}}}}\nevaluation: {{runs: 100}}\n"
     ));
     close(c.exact_capture_probability.unwrap(), 1.0 / 3.0, 1e-12);
-    close(c.exact_mean_capture_time.unwrap(), 2.0 / 3.0 + 4.0 * 2.0 / 3.0, 1e-12);
+    close(
+        c.exact_mean_capture_time.unwrap(),
+        2.0 / 3.0 + 4.0 * 2.0 / 3.0,
+        1e-12,
+    );
 }
 
 #[test]
@@ -241,11 +263,21 @@ fn several_targets_are_caught_independently_and_together() {
     assert_eq!(c.mean_targets_captured, Some(3.0));
     assert_eq!(c.exact_mean_targets_captured, Some(Some(3.0)));
     // the episode ends with the last capture: at t = 1 if all sit on 2, else t = 2
-    within_ci(c.mean_capture_time, c.ci95_half_width.unwrap(), 1.0 / 8.0 + 2.0 * 7.0 / 8.0, 4.0);
+    within_ci(
+        c.mean_capture_time,
+        c.ci95_half_width.unwrap(),
+        1.0 / 8.0 + 2.0 * 7.0 / 8.0,
+        4.0,
+    );
     // one robot stopping at 2 catches each target w.p. 1/2: mean 1.5 of 3
     let c = run1(&format!(
         "{LINE5}robots: {{count: 1, start: 1}}\ntarget: {{motion: stationary, start: {{uniform_over: [2, 3]}}, count: 3}}\nhorizon: 3\nalgorithm: {{fixed_paths: {{paths: [[1, 2]]}}}}\nevaluation: {{runs: 20000}}\n"
     ));
     close(c.exact_mean_targets_captured.unwrap().unwrap(), 1.5, 1e-12);
-    within_ci(c.mean_targets_captured.unwrap(), c.targets_captured_ci95_half_width.unwrap(), 1.5, 4.0);
+    within_ci(
+        c.mean_targets_captured.unwrap(),
+        c.targets_captured_ci95_half_width.unwrap(),
+        1.5,
+        4.0,
+    );
 }

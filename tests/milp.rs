@@ -1,0 +1,168 @@
+//! The MILP baseline (built with `--features milp`): its formulation against a
+//! brute-force optimum of the same objective, its behaviour, determinism, and
+//! the clear refusal of a build without the solver.
+
+use rmures::config;
+
+#[cfg(feature = "milp")]
+use rmures::{
+    algo::milp::{self, MilpParams},
+    graph::NodeId,
+    model::Scenario,
+};
+
+#[cfg(feature = "milp")]
+fn scenario(yaml: &str) -> Scenario {
+    config::load_text("t.yaml", yaml, ".".as_ref(), "t", &[])
+        .unwrap_or_else(|e| panic!("{e}"))
+        .cells
+        .remove(0)
+        .scenario
+}
+
+#[cfg(not(feature = "milp"))]
+#[test]
+fn without_the_feature_milp_is_refused_with_a_hint() {
+    let e = config::load_text(
+        "t.yaml",
+        "graph: museum\nrobots: {count: 2}\nalgorithm: milp\n",
+        ".".as_ref(),
+        "t",
+        &[],
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("--features milp"), "{e}");
+}
+
+#[cfg(feature = "milp")]
+mod with_solver {
+    use super::*;
+    use rmures::algo::milp::{self, MilpParams};
+    use rmures::algo::planner::belief;
+    use rmures::graph::NodeId;
+    use rmures::model::Scenario;
+
+    fn scenario(yaml: &str) -> Scenario {
+        config::load_text("t.yaml", yaml, ".".as_ref(), "t", &[])
+            .unwrap_or_else(|e| panic!("{e}"))
+            .cells
+            .remove(0)
+            .scenario
+    }
+    use rmures::runner::{self, RunOptions};
+
+    /// The MILP's objective for fixed joint walks: discounted uncaught mass.
+    fn objective(s: &Scenario, b: &[f64], walks: &[Vec<NodeId>], gamma: f64) -> f64 {
+        let mut beta = b.to_vec();
+        let mut total = 0.0;
+        let mut g = 1.0;
+        for tau in 1..walks[0].len() {
+            g *= gamma;
+            beta = belief::predict(s, &beta);
+            for w in walks {
+                beta[w[tau]] = 0.0;
+            }
+            total += g * beta.iter().sum::<f64>();
+        }
+        total
+    }
+
+    fn all_walks(s: &Scenario, from: NodeId, h: usize) -> Vec<Vec<NodeId>> {
+        let mut out = vec![vec![from]];
+        for _ in 0..h {
+            out = out
+                .into_iter()
+                .flat_map(|w| {
+                    let last = *w.last().unwrap();
+                    s.graph
+                        .closed_neighbourhood(last)
+                        .iter()
+                        .map(move |&v| {
+                            let mut w2 = w.clone();
+                            w2.push(v as NodeId);
+                            w2
+                        })
+                        .collect::<Vec<_>>()
+                })
+                .collect();
+        }
+        out
+    }
+
+    #[test]
+    fn the_formulation_reaches_the_brute_force_optimum() {
+        let yamls = [
+            "graph: {nodes: [1, 2, 3, 4, 5, 6], edges: [[1, 2], [2, 3], [3, 4], [2, 5], [5, 6], [6, 4]]}\nrobots: {count: 2, start: [1, 3]}\ntarget: {motion: random_walk, start: uniform}\nalgorithm: random_walk\n",
+            "graph: {grid: {width: 3, height: 3}}\nrobots: {count: 2, start: [1, 1]}\ntarget: {motion: random_walk}\nalgorithm: random_walk\n",
+            "graph: {line: {length: 6}}\nrobots: {count: 1, start: 3}\ntarget: {motion: {matrix: {1: {1: 1}, 2: {1: 0.5, 3: 0.5}, 3: {3: 1}, 4: {5: 1}, 5: {6: 1}, 6: {6: 1}}}, start: uniform}\nalgorithm: random_walk\n",
+        ];
+        for y in yamls {
+            let s = scenario(y);
+            let mut b = s.target.start.clone();
+            belief::condition(&mut b, &s.starts);
+            for h in 1..=3 {
+                let p = MilpParams {
+                    horizon: h,
+                    ..MilpParams::default()
+                };
+                let d = milp::solve(&s, &s.starts, &b, &p).unwrap();
+                let walks: Vec<Vec<Vec<NodeId>>> =
+                    s.starts.iter().map(|&q| all_walks(&s, q, h)).collect();
+                let mut best = f64::INFINITY;
+                let combos: usize = walks.iter().map(Vec::len).product();
+                for k in 0..combos {
+                    let mut r = k;
+                    let pick: Vec<Vec<NodeId>> = walks
+                        .iter()
+                        .map(|ws| {
+                            let w = ws[r % ws.len()].clone();
+                            r /= ws.len();
+                            w
+                        })
+                        .collect();
+                    best = best.min(objective(&s, &b, &pick, p.discount));
+                }
+                assert!(
+                    (d.objective - best).abs() < 1e-6,
+                    "h {h}: milp {} vs brute {best}\n{y}",
+                    d.objective
+                );
+                assert!(d.gap < 1e-6);
+                for (i, &v) in d.next.iter().enumerate() {
+                    assert!(s.graph.is_move(s.starts[i], v));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn it_heads_for_a_known_stationary_target_and_runs_end_to_end() {
+        let y = "graph: {line: {length: 7}}\nrobots: {count: 1, start: 1}\ntarget: {motion: stationary, start: {node: 6}}\nhorizon: 10\nalgorithm: {milp: {horizon: 3}}\nfailure: {predeployment: 0.25}\nevaluation: {runs: 4000}\n";
+        let exp = config::load_text("t.yaml", y, ".".as_ref(), "t", &[]).unwrap();
+        let c = runner::run(&exp, &RunOptions::default(), &())
+            .unwrap()
+            .cells
+            .remove(0);
+        // walks straight there: T = 5 when the robot is deployed, t_max otherwise
+        let expect = 0.75 * 5.0 + 0.25 * 10.0;
+        assert!(
+            (c.exact_mean_capture_time.unwrap() - expect).abs() < 1e-9,
+            "{:?}",
+            c.exact_mean_capture_time
+        );
+        assert!(
+            (c.mean_capture_time - expect).abs() < 4.0 * c.ci95_half_width.unwrap() / 1.96 + 1e-9
+        );
+    }
+
+    #[test]
+    fn decisions_are_deterministic() {
+        let s = scenario("graph: office\nrobots: {count: 3}\nalgorithm: random_walk\n");
+        let mut b = s.target.start.clone();
+        belief::condition(&mut b, &s.starts);
+        let p = MilpParams::default();
+        let a = milp::solve(&s, &s.starts, &b, &p).unwrap();
+        let c = milp::solve(&s, &s.starts, &b, &p).unwrap();
+        assert_eq!(a, c);
+    }
+}
