@@ -37,18 +37,8 @@ fn without_the_feature_milp_is_refused_with_a_hint() {
 #[cfg(feature = "milp")]
 mod with_solver {
     use super::*;
-    use rmures::algo::milp::{self, MilpParams};
     use rmures::algo::planner::belief;
-    use rmures::graph::NodeId;
-    use rmures::model::Scenario;
 
-    fn scenario(yaml: &str) -> Scenario {
-        config::load_text("t.yaml", yaml, ".".as_ref(), "t", &[])
-            .unwrap_or_else(|e| panic!("{e}"))
-            .cells
-            .remove(0)
-            .scenario
-    }
     use rmures::runner::{self, RunOptions};
 
     /// The MILP's objective for fixed joint walks: discounted uncaught mass.
@@ -122,12 +112,14 @@ mod with_solver {
                         .collect();
                     best = best.min(objective(&s, &b, &pick, p.discount));
                 }
+                // never better than the true optimum (the model is not a relaxation),
+                // and within HiGHS's default relative gap (1e-4) of it
                 assert!(
-                    (d.objective - best).abs() < 1e-6,
+                    d.objective >= best - 1e-9 && d.objective <= best + 1e-4 * best.max(1.0),
                     "h {h}: milp {} vs brute {best}\n{y}",
                     d.objective
                 );
-                assert!(d.gap < 1e-6);
+                assert!(d.gap <= 1e-4 + 1e-12, "gap {}", d.gap); // HiGHS's default mip_rel_gap
                 for (i, &v) in d.next.iter().enumerate() {
                     assert!(s.graph.is_move(s.starts[i], v));
                 }

@@ -10,12 +10,16 @@
 //! x[s][tau][v] binary, only for v within tau hops of q_s;   sum_v x[s][tau][v] = 1
 //! x[s][tau+1][v] <= sum_{u in N[v]} x[s][tau][u]            (moves follow edges or stay)
 //! psi[tau][v] in [0, 1],  psi[tau][v] <= sum_s x[s][tau][v] (some robot is at v)
-//! beta[tau][v] >= sum_u Gamma(u, v) beta[tau-1][u] - psi[tau][v],  beta >= 0,  beta[0] = b
+//! beta[tau][v] >= sum_u Gamma(u, v) beta[tau-1][u] - M[tau][v] psi[tau][v],  beta >= 0,  beta[0] = b
 //! ```
 //!
 //! the tractable form of the paper's model (`psi` relaxed, the move
 //! variables `y` folded into `x`; at an optimum `beta = alpha (1 - psi)`), and
-//! executes the first move. Failures are ignored as in the paper's baseline: a
+//! executes the first move. The paper's row uses `M = 1`; here `M[tau][v]`
+//! is the belief propagated `tau` steps with no capture, a valid upper bound
+//! on `alpha[tau][v]`: the integer optimum is the same, but the LP
+//! relaxation no longer zeroes a node's mass with a robot fraction of 1/n,
+//! which is what made the `M = 1` model slow to close. Failures are ignored as in the paper's baseline: a
 //! failed robot's frozen node is planned for and searched in the belief.
 //! Solves are single-threaded with a fixed seed and a node limit (a
 //! deterministic bound); the time limit is only a safety net, and hitting it
@@ -223,8 +227,11 @@ pub fn solve(
     let mut prev_beta: Vec<Option<Col>> = vec![None; n];
     let mut prev_const: Vec<f64> = b.to_vec();
     let mut gamma_tau = 1.0;
+    // upper bounds on alpha: the belief propagated with no capture at all
+    let mut alpha_max = b.to_vec();
     for tau in 1..=h {
         gamma_tau *= p.discount;
+        alpha_max = belief::predict(s, &alpha_max);
         let beta: Vec<Col> = (0..n).map(|_| pb.add_column(gamma_tau, 0.0..)).collect();
         for v in 0..n {
             // psi[tau][v] <= sum_s x[s][tau][v]
@@ -241,7 +248,9 @@ pub fn solve(
                 pb.add_row(..=0.0, row);
                 Some(psi)
             };
-            // beta[tau][v] - sum_u Gamma(u,v) beta[tau-1][u] + psi >= constant part
+            // beta[tau][v] - sum_u Gamma(u,v) beta[tau-1][u] + alpha_max[v] psi >= constant part
+            // (alpha_max[v] bounds alpha[tau][v], so this is the model's big-M row with the
+            // tightest valid M: the same integer optimum, a much stronger LP relaxation)
             let mut row = vec![(beta[v], 1.0)];
             let mut constant = 0.0;
             for &(u, w) in &into[v] {
@@ -251,7 +260,9 @@ pub fn solve(
                 }
             }
             if let Some(psi) = psi {
-                row.push((psi, 1.0));
+                if alpha_max[v] > 0.0 {
+                    row.push((psi, alpha_max[v]));
+                }
             }
             pb.add_row(constant.., row);
         }
