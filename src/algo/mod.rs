@@ -10,11 +10,19 @@
 //! simulator steps. New algorithms add a file here and a variant of
 //! [`AlgorithmSpec`], and never touch the engine.
 
+pub mod dense;
+pub mod fhpe;
 mod fixed_paths;
+pub mod optimal_paths;
+pub mod planner_bench;
 mod random_walk;
+pub mod resilient_planner;
 
+pub use fhpe::{Fhpe, FhpeParams};
 pub use fixed_paths::{FixedPathsAlgorithm, FixedPathsParams};
+pub use optimal_paths::{OptimalPaths, OptimalPathsParams};
 pub use random_walk::{RandomWalkAlgorithm, RandomWalkParams};
+pub use resilient_planner::{ResilientPlanner, ResilientPlannerParams};
 
 use crate::config::tagged::{params_or_default, Tagged};
 use crate::graph::NodeId;
@@ -31,14 +39,31 @@ pub enum AlgorithmSpec {
     FixedPaths(FixedPathsParams),
     /// Searchers that move uniformly at random.
     RandomWalk(RandomWalkParams),
+    /// Finite-horizon path enumeration with sequential allocation (Hollinger et al. 2009).
+    Fhpe(FhpeParams),
+    /// The best joint fixed-path plan by exhaustive enumeration (tiny instances).
+    OptimalPaths(OptimalPathsParams),
+    /// Fixed paths optimised against the exact failure-aware `E[T]`.
+    ResilientPlanner(ResilientPlannerParams),
 }
 
 impl Tagged for AlgorithmSpec {
     const WHAT: &'static str = "an algorithm";
-    const NAMES: &'static [&'static str] = &["fixed_paths", "random_walk"];
+    const NAMES: &'static [&'static str] = &[
+        "fixed_paths",
+        "random_walk",
+        "fhpe",
+        "optimal_paths",
+        "resilient_planner",
+    ];
     fn from_name(name: &str) -> Option<Self> {
         match name {
             "random_walk" => Some(AlgorithmSpec::RandomWalk(RandomWalkParams::default())),
+            "fhpe" => Some(AlgorithmSpec::Fhpe(FhpeParams::default())),
+            "optimal_paths" => Some(AlgorithmSpec::OptimalPaths(OptimalPathsParams::default())),
+            "resilient_planner" => Some(AlgorithmSpec::ResilientPlanner(
+                ResilientPlannerParams::default(),
+            )),
             _ => None,
         }
     }
@@ -46,6 +71,9 @@ impl Tagged for AlgorithmSpec {
         Ok(match name {
             "fixed_paths" => AlgorithmSpec::FixedPaths(map.next_value()?),
             "random_walk" => AlgorithmSpec::RandomWalk(params_or_default(map)?),
+            "fhpe" => AlgorithmSpec::Fhpe(params_or_default(map)?),
+            "optimal_paths" => AlgorithmSpec::OptimalPaths(params_or_default(map)?),
+            "resilient_planner" => AlgorithmSpec::ResilientPlanner(params_or_default(map)?),
             other => return Err(serde::de::Error::unknown_variant(other, Self::NAMES)),
         })
     }
@@ -58,6 +86,9 @@ impl Serialize for AlgorithmSpec {
         match self {
             AlgorithmSpec::FixedPaths(p) => single_entry(s, "fixed_paths", p),
             AlgorithmSpec::RandomWalk(p) => single_entry(s, "random_walk", p),
+            AlgorithmSpec::Fhpe(p) => single_entry(s, "fhpe", p),
+            AlgorithmSpec::OptimalPaths(p) => single_entry(s, "optimal_paths", p),
+            AlgorithmSpec::ResilientPlanner(p) => single_entry(s, "resilient_planner", p),
         }
     }
 }
@@ -68,6 +99,9 @@ impl AlgorithmSpec {
         match self {
             AlgorithmSpec::FixedPaths(p) => Box::new(FixedPathsAlgorithm(p.clone())),
             AlgorithmSpec::RandomWalk(p) => Box::new(RandomWalkAlgorithm(p.clone())),
+            AlgorithmSpec::Fhpe(p) => Box::new(Fhpe(p.clone())),
+            AlgorithmSpec::OptimalPaths(p) => Box::new(OptimalPaths(p.clone())),
+            AlgorithmSpec::ResilientPlanner(p) => Box::new(ResilientPlanner(p.clone())),
         }
     }
     /// The algorithm's name as results.json writes it.

@@ -1,0 +1,312 @@
+//! `fhpe`: finite-horizon path enumeration with sequential allocation
+//! (Hollinger et al. 2009), as specified in baselines.md section 7.
+//!
+//! The controller keeps the belief `b_t(v) = P(target at v | no capture so
+//! far)`, starting from the scenario's start distribution (zeroed on the
+//! robots' start nodes, the capture check at `t = 0`) and propagated with the
+//! scenario's target motion (`random_walk`, `stationary`, `matrix`; for
+//! `reactive_adversarial`, which depends on the robots, a random-walk belief).
+//! At each step, robots `k = 1..N` in index order each enumerate every walk
+//! `v_1..v_h` (`v_tau` in the closed neighbourhood of `v_{tau-1}`) from their
+//! current node, scoring the team of robots `1..k` (earlier walks fixed) by
+//! `J = sum_tau gamma^tau c_tau` with `alpha_tau = m_{tau-1} Gamma`,
+//! `m_tau = alpha_tau (1 - occ_tau)`, `c_tau = |alpha_tau| - |m_tau|`; the best
+//! walk is kept (ties: the lexicographically smallest node-index sequence)
+//! and every robot executes its first move.
+//!
+//! Failures are ignored in planning: a failed robot's frozen node is planned
+//! for and treated as searched in the belief. If the belief's mass vanishes
+//! (possible only when a failed robot "searches" the target's node), it is
+//! reset to the prior, zeroed on the occupied nodes (uniform over the free
+//! nodes if that is empty too).
+//!
+//! The controller is a function of the position history only, so it is
+//! deterministic; decisions are memoised in a trie over position histories
+//! shared by all episodes of a cell (identical histories are planned once).
+
+use super::{Algorithm, Controller, ControllerFactory, Policy, PrepareContext, Prepared};
+use crate::graph::{Graph, NodeId};
+use crate::model::{Motion, Scenario};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
+/// `fhpe: {horizon: 5, discount: 0.98}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FhpeParams {
+    /// Planning horizon `h` (steps).
+    pub horizon: usize,
+    /// Discount `gamma`.
+    pub discount: f64,
+}
+
+impl Default for FhpeParams {
+    fn default() -> Self {
+        FhpeParams {
+            horizon: 5,
+            discount: 0.98,
+        }
+    }
+}
+
+/// The `fhpe` algorithm.
+pub struct Fhpe(pub FhpeParams);
+
+impl Algorithm for Fhpe {
+    fn name(&self) -> &'static str {
+        "fhpe"
+    }
+    fn check(&self, _s: &Scenario) -> Result<(), String> {
+        if self.0.horizon == 0 || self.0.horizon > 8 {
+            return Err(format!(
+                "algorithm.fhpe.horizon is {}: use 1..=8 (walk enumeration grows as degree^h)",
+                self.0.horizon
+            ));
+        }
+        if !(self.0.discount > 0.0 && self.0.discount <= 1.0) {
+            return Err("algorithm.fhpe.discount must be in (0, 1]".into());
+        }
+        Ok(())
+    }
+    fn prepare(&self, s: &Scenario, _ctx: &PrepareContext) -> anyhow::Result<Prepared> {
+        self.check(s).map_err(anyhow::Error::msg)?;
+        let planner = FhpePlanner::new(s, &self.0);
+        let mut extras = serde_json::Map::new();
+        extras.insert(
+            "belief_motion".into(),
+            (if s.target.motion.is_reactive() {
+                "random_walk (the target is reactive)"
+            } else {
+                "the target's motion"
+            })
+            .into(),
+        );
+        extras.insert("horizon".into(), self.0.horizon.into());
+        extras.insert("discount".into(), self.0.discount.into());
+        Ok(Prepared {
+            policy: Policy::Controller(Box::new(planner)),
+            extras,
+            artifacts: Vec::new(),
+        })
+    }
+}
+
+#[derive(Default)]
+struct Trie {
+    map: HashMap<(u32, Vec<NodeId>), (u32, Vec<NodeId>)>,
+    next_id: u32,
+}
+
+/// The FHPE team planner (a [`ControllerFactory`]).
+pub struct FhpePlanner {
+    graph: Arc<Graph>,
+    motion: Motion,
+    prior: Vec<f64>,
+    h: usize,
+    discounts: Vec<f64>,
+    sorted_nb: Vec<Vec<NodeId>>,
+    cache: Mutex<Trie>,
+}
+
+impl FhpePlanner {
+    /// The planner for `s`.
+    pub fn new(s: &Scenario, p: &FhpeParams) -> Self {
+        let g = s.graph.clone();
+        let sorted_nb = (0..g.num_nodes())
+            .map(|v| {
+                let mut nb: Vec<NodeId> = g
+                    .closed_neighbourhood(v)
+                    .iter()
+                    .map(|&u| u as NodeId)
+                    .collect();
+                nb.sort_unstable();
+                nb
+            })
+            .collect();
+        FhpePlanner {
+            motion: if s.target.motion.is_reactive() {
+                Motion::RandomWalk
+            } else {
+                s.target.motion.clone()
+            },
+            prior: s.target.start.clone(),
+            h: p.horizon,
+            discounts: (0..=p.horizon).map(|k| p.discount.powi(k as i32)).collect(),
+            sorted_nb,
+            graph: g,
+            cache: Mutex::new(Trie {
+                map: HashMap::new(),
+                next_id: 1,
+            }),
+        }
+    }
+
+    fn propagate(&self, m: &[f64], out: &mut [f64]) {
+        out.iter_mut().for_each(|x| *x = 0.0);
+        for (u, &mu) in m.iter().enumerate() {
+            if mu != 0.0 {
+                self.motion
+                    .for_each_successor(&self.graph, u, |v, p| out[v] += mu * p);
+            }
+        }
+    }
+
+    /// Observes "no capture" with the robots at `positions` and renormalises.
+    fn condition(&self, b: &mut [f64], positions: &[NodeId]) {
+        for &p in positions {
+            b[p] = 0.0;
+        }
+        let total: f64 = b.iter().sum();
+        if total > 0.0 {
+            b.iter_mut().for_each(|x| *x /= total);
+            return;
+        }
+        b.copy_from_slice(&self.prior);
+        for &p in positions {
+            b[p] = 0.0;
+        }
+        let mut total: f64 = b.iter().sum();
+        if total <= 0.0 {
+            b.iter_mut().for_each(|x| *x = 1.0);
+            for &p in positions {
+                b[p] = 0.0;
+            }
+            total = b.iter().sum();
+        }
+        if total > 0.0 {
+            b.iter_mut().for_each(|x| *x /= total);
+        }
+    }
+
+    /// One sequential-allocation decision: every robot's next node.
+    pub fn decide(&self, belief: &[f64], positions: &[NodeId], next: &mut [NodeId]) {
+        let n = self.graph.num_nodes();
+        let h = self.h;
+        let nr = positions.len();
+        let mut occ = vec![vec![false; n]; h + 1];
+        let mut occ_list: Vec<Vec<NodeId>> = vec![Vec::new(); h + 1];
+        let mut ws = Work {
+            alpha: vec![vec![0.0; n]; h + 1],
+            m: vec![vec![0.0; n]; h + 1],
+            walk: vec![0; h + 1],
+            best: Vec::new(),
+            best_j: f64::NEG_INFINITY,
+        };
+        ws.m[0].copy_from_slice(belief);
+        for k in 0..nr {
+            ws.walk[0] = positions[k];
+            ws.best.clear();
+            ws.best_j = f64::NEG_INFINITY;
+            self.dfs(1, 0.0, &occ, &occ_list, &mut ws);
+            let best = ws.best.clone();
+            next[k] = best[1];
+            for tau in 1..=h {
+                let v = best[tau];
+                if !occ[tau][v] {
+                    occ[tau][v] = true;
+                    occ_list[tau].push(v);
+                }
+            }
+        }
+    }
+
+    fn dfs(&self, tau: usize, j: f64, occ: &[Vec<bool>], occ_list: &[Vec<NodeId>], ws: &mut Work) {
+        let h = self.h;
+        {
+            let (m, alpha) = (&ws.m[tau - 1], &mut ws.alpha[tau]);
+            self.propagate(m, alpha);
+        }
+        let base: f64 = occ_list[tau].iter().map(|&v| ws.alpha[tau][v]).sum();
+        let from = ws.walk[tau - 1];
+        let gamma = self.discounts[tau];
+        for &v in &self.sorted_nb[from] {
+            let c = base + if occ[tau][v] { 0.0 } else { ws.alpha[tau][v] };
+            let j2 = j + gamma * c;
+            ws.walk[tau] = v;
+            if tau == h {
+                if j2 > ws.best_j {
+                    ws.best_j = j2;
+                    ws.best.clear();
+                    ws.best.extend_from_slice(&ws.walk);
+                }
+            } else {
+                {
+                    let (lo, hi) = ws.m.split_at_mut(tau);
+                    let _ = lo;
+                    hi[0].copy_from_slice(&ws.alpha[tau]);
+                    for &u in &occ_list[tau] {
+                        hi[0][u] = 0.0;
+                    }
+                    hi[0][v] = 0.0;
+                }
+                self.dfs(tau + 1, j2, occ, occ_list, ws);
+            }
+        }
+    }
+}
+
+struct Work {
+    alpha: Vec<Vec<f64>>,
+    m: Vec<Vec<f64>>,
+    walk: Vec<NodeId>,
+    best: Vec<NodeId>,
+    best_j: f64,
+}
+
+struct FhpeEpisode<'a> {
+    p: &'a FhpePlanner,
+    belief: Vec<f64>,
+    scratch: Vec<f64>,
+    node: u32,
+}
+
+impl ControllerFactory for FhpePlanner {
+    fn start(&self, _rng: ChaCha8Rng) -> Box<dyn Controller + '_> {
+        Box::new(FhpeEpisode {
+            p: self,
+            belief: self.prior.clone(),
+            scratch: vec![0.0; self.prior.len()],
+            node: 0,
+        })
+    }
+    fn is_deterministic(&self) -> bool {
+        true
+    }
+}
+
+impl Controller for FhpeEpisode<'_> {
+    fn step(&mut self, t: u32, positions: &[NodeId], next: &mut [NodeId]) {
+        if t > 1 {
+            self.p.propagate(&self.belief, &mut self.scratch);
+            std::mem::swap(&mut self.belief, &mut self.scratch);
+        }
+        self.p.condition(&mut self.belief, positions);
+        let key = (self.node, positions.to_vec());
+        let hit = self
+            .p
+            .cache
+            .lock()
+            .expect("fhpe cache")
+            .map
+            .get(&key)
+            .cloned();
+        let (child, decision) = match hit {
+            Some(x) => x,
+            None => {
+                let mut d = positions.to_vec();
+                self.p.decide(&self.belief, positions, &mut d);
+                let mut c = self.p.cache.lock().expect("fhpe cache");
+                let id = c.next_id;
+                let entry = c.map.entry(key).or_insert((id, d)).clone();
+                if entry.0 == id {
+                    c.next_id += 1;
+                }
+                entry
+            }
+        };
+        self.node = child;
+        next.copy_from_slice(&decision);
+    }
+}

@@ -1,0 +1,89 @@
+//! Speed figures of the planners (MUSEUM, paper protocol): planning time of
+//! `resilient_planner`, time per FHPE decision, and the dense evaluator
+//! against [`crate::exact::evaluate`]. `rmures bench` can call [`report`];
+//! today: `cargo test --release --test planners -- --ignored --nocapture planner_speed`.
+
+use super::dense;
+use super::fhpe::{FhpeParams, FhpePlanner};
+use super::resilient_planner::{plan, ResilientPlannerParams};
+use crate::algo::ControllerFactory;
+use crate::bench::{museum_scenario, spread_paths};
+use crate::exact::{self, ExactLimits};
+use crate::model::{ExecFailures, FailureModel};
+use std::fmt::Write as _;
+use std::time::Instant;
+
+/// Runs the planner benchmarks for `robots` robots and returns the report.
+pub fn report(robots: usize) -> anyhow::Result<String> {
+    let n = robots;
+    let mut out = String::new();
+    let cases = [
+        (
+            "pre-deployment rho = 0.2",
+            FailureModel {
+                predeployment: vec![0.2; n],
+                ..FailureModel::none(n)
+            },
+        ),
+        (
+            "in-execution rho = 0.04",
+            FailureModel {
+                in_execution: ExecFailures::PerStep(vec![0.04; n]),
+                ..FailureModel::none(n)
+            },
+        ),
+    ];
+    let _ = writeln!(
+        out,
+        "planner bench: MUSEUM, {n} robots at depot 1, t_max = 140, random-walk target, one thread"
+    );
+    for (name, failure) in cases {
+        let s = museum_scenario(n, failure)?;
+        let paths = spread_paths(&s.graph, s.starts[0], n, s.t_max, 7);
+        let t = Instant::now();
+        let e1 = exact::evaluate(&s, &paths, &ExactLimits::default())?.mean_capture_time;
+        let te = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let e2 = dense::mean_capture_time(&s, &paths);
+        let td = t.elapsed().as_secs_f64();
+        let _ = writeln!(out, "\n[{name}]");
+        let _ = writeln!(
+            out,
+            "  exact::evaluate {:.2} ms, dense {:.2} ms, E[T] {e1:.6} vs {e2:.6}",
+            te * 1e3,
+            td * 1e3
+        );
+        let t = Instant::now();
+        let (p, st) = plan(&s, &ResilientPlannerParams::default());
+        let secs = t.elapsed().as_secs_f64();
+        let ex = exact::evaluate(&s, &p, &ExactLimits::default())?;
+        let _ = writeln!(
+            out,
+            "  resilient_planner: {secs:.2} s; RS constructed {:.4} -> planned {:.4} (exact {:.4}); {} sweeps, {} moves, {} candidates",
+            st.constructed / s.t_max as f64,
+            st.planned / s.t_max as f64,
+            ex.resiliency_score,
+            st.sweeps,
+            st.accepted,
+            st.candidates
+        );
+    }
+    let s = museum_scenario(n, FailureModel::none(n))?;
+    let f = FhpePlanner::new(&s, &FhpeParams::default());
+    let mut c = f.start(crate::rng::stream(0, 0, crate::rng::Purpose::Policy, 0));
+    let mut pos = s.starts.clone();
+    let mut next = pos.clone();
+    let t = Instant::now();
+    for step in 1..=s.t_max {
+        c.step(step, &pos, &mut next);
+        pos.copy_from_slice(&next);
+    }
+    let secs = t.elapsed().as_secs_f64();
+    let _ = writeln!(
+        out,
+        "\n[fhpe, h = 5, no failures]\n  {:.3} ms per team decision ({} decisions, {n} robots)",
+        secs * 1e3 / s.t_max as f64,
+        s.t_max
+    );
+    Ok(out)
+}
