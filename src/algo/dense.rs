@@ -59,6 +59,76 @@ pub struct Dense<'a> {
     succ_start: Vec<usize>,
     succ_v: Vec<u32>,
     succ_p: Vec<f64>,
+    /// If set, [`Dense::step`] copies its pre-capture vector here.
+    pub alpha_out: Option<Vec<f64>>,
+}
+
+/// A difference of two state vectors, with the nodes where it may be non-zero.
+#[derive(Clone)]
+pub struct SparseDelta {
+    /// `ns * n` numbers, zero off `supp`.
+    pub data: Vec<f64>,
+    /// Support nodes (for every alive set).
+    pub supp: Vec<NodeId>,
+    mark: Vec<bool>,
+}
+
+impl SparseDelta {
+    /// An all-zero difference.
+    pub fn new(n: usize, ns: usize) -> Self {
+        SparseDelta {
+            data: vec![0.0; n * ns],
+            supp: Vec::new(),
+            mark: vec![false; n],
+        }
+    }
+    /// Back to zero.
+    pub fn clear(&mut self, n: usize, ns: usize) {
+        for &u in &self.supp {
+            for a in 0..ns {
+                self.data[a * n + u] = 0.0;
+            }
+            self.mark[u] = false;
+        }
+        self.supp.clear();
+    }
+    /// Adds `v` to the support.
+    pub fn touch(&mut self, v: NodeId) {
+        if !self.mark[v] {
+            self.mark[v] = true;
+            self.supp.push(v);
+        }
+    }
+    /// A copy of `o`.
+    pub fn copy_from(&mut self, o: &SparseDelta, n: usize, ns: usize) {
+        self.clear(n, ns);
+        for &u in &o.supp {
+            self.touch(u);
+            for a in 0..ns {
+                self.data[a * n + u] = o.data[a * n + u];
+            }
+        }
+    }
+    /// Sum of every entry.
+    pub fn sum(&self, n: usize, ns: usize) -> f64 {
+        let mut acc = 0.0;
+        for a in 0..ns {
+            for &u in &self.supp {
+                acc += self.data[a * n + u];
+            }
+        }
+        acc
+    }
+    /// `w . self`.
+    pub fn dot(&self, w: &[f64], n: usize, ns: usize) -> f64 {
+        let mut acc = 0.0;
+        for a in 0..ns {
+            for &u in &self.supp {
+                acc += self.data[a * n + u] * w[a * n + u];
+            }
+        }
+        acc
+    }
 }
 
 impl<'a> Dense<'a> {
@@ -90,6 +160,7 @@ impl<'a> Dense<'a> {
             }
         }
         Dense {
+            alpha_out: None,
             succ_start,
             succ_v,
             succ_p,
@@ -220,7 +291,139 @@ impl<'a> Dense<'a> {
                 }
             }
         }
+        if let Some(a) = self.alpha_out.as_mut() {
+            a.copy_from_slice(dst);
+        }
         self.zero(dst, pos);
+    }
+
+    /// True if `L_t` depends on the robots' nodes at `t` only (no reactive
+    /// target, no swap rule): then [`SparseDelta`] applies.
+    pub fn local(&self) -> bool {
+        !self.reactive && !self.swap
+    }
+
+    /// `out = Y delta` on the support of `delta` (failures, schedule, motion;
+    /// no capture), for [`Dense::local`] scenarios.
+    pub fn y_sparse(&self, t: u32, delta: &mut SparseDelta, out: &mut SparseDelta) {
+        let n = self.n;
+        let ns = self.ns;
+        for r in 0..self.nr {
+            let p = self.exec[r];
+            if p > 0.0 {
+                for a in 0..ns {
+                    if a >> r & 1 == 1 {
+                        let b = a & !(1 << r);
+                        for &u in &delta.supp {
+                            let x = delta.data[a * n + u];
+                            delta.data[b * n + u] += x * p;
+                            delta.data[a * n + u] = x * (1.0 - p);
+                        }
+                    }
+                }
+            }
+        }
+        if self.sched[t as usize] {
+            let mut tmp = vec![0.0; ns * delta.supp.len()];
+            for a in 0..ns {
+                let k = (a as u64).count_ones();
+                for (j, &u) in delta.supp.iter().enumerate() {
+                    let x = delta.data[a * n + u];
+                    if k == 0 {
+                        tmp[j] += x;
+                        continue;
+                    }
+                    let w = 1.0 / k as f64;
+                    let mut m = a;
+                    while m != 0 {
+                        let r = m.trailing_zeros() as usize;
+                        m &= m - 1;
+                        tmp[(a & !(1 << r)) * delta.supp.len() + j] += x * w;
+                    }
+                }
+            }
+            for a in 0..ns {
+                for (j, &u) in delta.supp.iter().enumerate() {
+                    delta.data[a * n + u] = tmp[a * delta.supp.len() + j];
+                }
+            }
+        }
+        out.clear(n, ns);
+        for &u in &delta.supp {
+            let (lo, hi) = (self.succ_start[u], self.succ_start[u + 1]);
+            for &v in &self.succ_v[lo..hi] {
+                out.touch(v as usize);
+            }
+        }
+        for a in 0..ns {
+            let base = a * n;
+            if a == 0 && !self.sensors_at_start {
+                for &u in &delta.supp {
+                    out.data[base + u] += delta.data[base + u];
+                }
+                continue;
+            }
+            for &u in &delta.supp {
+                let mu = delta.data[base + u];
+                if mu == 0.0 {
+                    continue;
+                }
+                let (lo, hi) = (self.succ_start[u], self.succ_start[u + 1]);
+                for (&v, &p) in self.succ_v[lo..hi].iter().zip(&self.succ_p[lo..hi]) {
+                    out.data[base + v as usize] += mu * p;
+                }
+            }
+        }
+    }
+
+    /// `delta_t` from `y = Y delta_{t-1}` when robot `r` stands at `x`
+    /// instead of `old` at `t` (`pos` holds the new team nodes at `t`,
+    /// `alpha` the old plan's pre-capture vector at `t`).
+    pub fn delta_capture(
+        &self,
+        y: &SparseDelta,
+        r: usize,
+        x: NodeId,
+        old: NodeId,
+        pos: &[NodeId],
+        alpha: &[f64],
+        out: &mut SparseDelta,
+    ) {
+        let n = self.n;
+        out.copy_from(y, n, self.ns);
+        out.touch(x);
+        out.touch(old);
+        for a in 0..self.ns {
+            let base = a * n;
+            if a == 0 && !self.sensors_at_start {
+                continue;
+            }
+            let covered = |v: NodeId| {
+                (0..self.nr).any(|q| {
+                    q != r
+                        && if a >> q & 1 == 1 {
+                            pos[q] == v
+                        } else {
+                            self.sensors_at_start && self.s.starts[q] == v
+                        }
+                })
+            };
+            for q in 0..self.nr {
+                if a >> q & 1 == 1 {
+                    out.data[base + pos[q]] = 0.0;
+                } else if self.sensors_at_start {
+                    out.data[base + self.s.starts[q]] = 0.0;
+                }
+            }
+            if a >> r & 1 == 1 && x != old {
+                if !covered(x) {
+                    out.data[base + x] -= alpha[base + x];
+                }
+                if !covered(old) {
+                    out.data[base + old] += alpha[base + old];
+                }
+            }
+        }
     }
 
     /// `out = L_t^T w` (the backward step without the `+1`); `w` is scratch.
@@ -381,6 +584,8 @@ pub struct Tables {
     back: Vec<Vec<f64>>,
     /// `prefix[t] = sum_{s <= t, s < t_max} |M_s|`.
     prefix: Vec<f64>,
+    /// Pre-capture vectors `Y M_{t-1}` (kept for local scenarios).
+    alpha: Vec<Vec<f64>>,
     buf: Vec<f64>,
     buf2: Vec<f64>,
 }
@@ -400,6 +605,11 @@ impl Tables {
             fwd: vec![vec![0.0; len]; tm + 1],
             back: vec![vec![0.0; len]; tm + 1],
             prefix: vec![0.0; tm + 1],
+            alpha: if d.local() {
+                vec![vec![0.0; len]; tm + 1]
+            } else {
+                Vec::new()
+            },
             buf: vec![0.0; len],
             buf2: vec![0.0; len],
         };
@@ -424,7 +634,13 @@ impl Tables {
             self.buf.copy_from_slice(&self.fwd[t - 1]);
             let (lo, hi) = self.fwd.split_at_mut(t);
             let _ = lo;
+            if !self.alpha.is_empty() {
+                d.alpha_out = Some(std::mem::take(&mut self.alpha[t]));
+            }
             d.step(t as u32, &prev, &pos, &mut self.buf, &mut hi[0]);
+            if let Some(a) = d.alpha_out.take() {
+                self.alpha[t] = a;
+            }
         }
         for t in 0..=tm {
             let here = if t < tm {
@@ -471,6 +687,10 @@ impl Tables {
     /// `M_{t}` (read only).
     pub fn forward(&self, t: usize) -> &[f64] {
         &self.fwd[t]
+    }
+    /// The pre-capture vector at `t` (local scenarios only).
+    pub fn alpha(&self, t: usize) -> &[f64] {
+        &self.alpha[t]
     }
     /// `W_t` (read only).
     pub fn backward(&self, t: usize) -> &[f64] {

@@ -28,7 +28,7 @@
 //! Everything is deterministic (iteration budgets, no clocks; ties keep the
 //! incumbent, then the first candidate in graph order).
 
-use super::dense::{dense_exact_reason, Dense, Tables, MAX_DENSE_ROBOTS};
+use super::dense::{dense_exact_reason, Dense, SparseDelta, Tables, MAX_DENSE_ROBOTS};
 use super::{pad_paths, paths_to_json, Algorithm, Policy, PrepareContext, Prepared};
 use crate::exact::{self, ExactLimits};
 use crate::graph::NodeId;
@@ -338,6 +338,8 @@ fn local_search(
     let len = d.len();
     let mut bufs = vec![vec![0.0; len]; max_window + 2];
     let mut scratch = vec![0.0; len];
+    let mut deltas = vec![SparseDelta::new(d.n, d.ns); max_window + 1];
+    let mut ys = vec![SparseDelta::new(d.n, d.ns); max_window + 1];
     // "don't look" bits: a window start is re-examined only after a change
     // nearby in time (of any robot) since it was last examined
     let mut dirty = vec![vec![true; tm + 1]; nr];
@@ -369,8 +371,27 @@ fn local_search(
                         scratch: &mut scratch,
                         candidates: 0,
                     };
-                    w.bufs[0].copy_from_slice(tb.forward(a - 1));
-                    window_dfs(d, tb, &mut w, 0, 0.0);
+                    if d.local() {
+                        let cur = tb.mean_capture_time();
+                        let mut sw = SparseWindow {
+                            r,
+                            a,
+                            b,
+                            best: -1e-10 * cur.max(1.0),
+                            best_walk: Vec::new(),
+                            walk: vec![0; l],
+                            deltas: &mut deltas,
+                            ys: &mut ys,
+                            candidates: 0,
+                        };
+                        sw.deltas[0].clear(d.n, d.ns);
+                        sparse_dfs(d, tb, &mut sw, 0, 0.0);
+                        w.candidates = sw.candidates;
+                        w.best_walk = sw.best_walk;
+                    } else {
+                        w.bufs[0].copy_from_slice(tb.forward(a - 1));
+                        window_dfs(d, tb, &mut w, 0, 0.0);
+                    }
                     stats.candidates += w.candidates;
                     if !w.best_walk.is_empty() {
                         let walk = std::mem::take(&mut w.best_walk);
@@ -390,6 +411,74 @@ fn local_search(
         }
         if !improved {
             break;
+        }
+    }
+}
+
+struct SparseWindow<'b> {
+    r: usize,
+    a: usize,
+    b: usize,
+    /// Best change of `E[T]` so far (a candidate must beat it).
+    best: f64,
+    best_walk: Vec<NodeId>,
+    walk: Vec<NodeId>,
+    deltas: &'b mut Vec<SparseDelta>,
+    ys: &'b mut Vec<SparseDelta>,
+    candidates: u64,
+}
+
+/// The window search on differences: `Delta_t = M'_t - M_t` stays
+/// supported near the changed nodes, and `E' - E = sum_{a <= s < b} |Delta_s| + W_b . Delta_b`
+/// (for local scenarios `L_{b+1}` does not depend on the nodes at `b`).
+fn sparse_dfs(d: &mut Dense, tb: &Tables, w: &mut SparseWindow, k: usize, acc: f64) {
+    let s = d.s;
+    let tm = s.t_max as usize;
+    let g = &*s.graph;
+    let (n, ns) = (d.n, d.ns);
+    let t = w.a + k;
+    let r = w.r;
+    let from = if k == 0 {
+        tb.paths[r][w.a - 1]
+    } else {
+        w.walk[k - 1]
+    };
+    let target = (w.b < tm).then(|| tb.paths[r][w.b + 1]);
+    let old = tb.paths[r][t];
+    {
+        let (dl, _) = w.deltas.split_at_mut(k + 1);
+        d.y_sparse(t as u32, &mut dl[k], &mut w.ys[k]);
+    }
+    let mut pos: Vec<NodeId> = tb.paths.iter().map(|q| q[t]).collect();
+    for &x in g.closed_neighbourhood(from) {
+        let x = x as NodeId;
+        if let Some(y) = target {
+            if g.distance(x, y) as usize > w.b + 1 - t {
+                continue;
+            }
+        }
+        w.walk[k] = x;
+        pos[r] = x;
+        {
+            let (lo, hi) = w.deltas.split_at_mut(k + 1);
+            let _ = lo;
+            d.delta_capture(&w.ys[k], r, x, old, &pos, tb.alpha(t), &mut hi[0]);
+        }
+        if t == w.b {
+            w.candidates += 1;
+            let change = acc + w.deltas[k + 1].dot(tb.backward(t), n, ns);
+            if change < w.best {
+                w.best = change;
+                w.best_walk = w.walk.clone();
+            }
+        } else {
+            let here = if t < tm {
+                w.deltas[k + 1].sum(n, ns)
+            } else {
+                0.0
+            };
+            // the next level reads deltas[k + 1]
+            sparse_dfs(d, tb, w, k + 1, acc + here);
         }
     }
 }

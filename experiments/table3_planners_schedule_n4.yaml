@@ -1,0 +1,22 @@
+# Paper Table III, reading 2 (the authors' code, baselines.md divergence 7):
+# N = 4 robots; at each listed step one functioning robot chosen uniformly
+# at random fails (rho = 0.04, 0.06, 0.08 -> [6, 15, 28], [4, 10, 18], [3, 7, 13]), no
+# pre-deployment failure. Otherwise the paper protocol (depot start, target
+# uniform away from the depot's neighbourhood, random walk, t_max = 2n,
+# 1000 runs). resilient_planner: fixed paths, exact RS; FHPE: Monte Carlo.
+# Run:
+#   cargo run --release -- run experiments/table3_planners_schedule_n4.yaml --out results/table3_planners_schedule_n4
+name: table3_planners_schedule_n4
+seed: 1
+graph: museum
+robots: {count: 4}   # start: the graph's depot
+target: {motion: random_walk, start: uniform_excluding_depot_neighbourhood}
+failure: {predeployment: 0.0, in_execution: {schedule: [6, 15, 28]}, failed_robots: withdraw}
+capture: node
+horizon: 2n
+algorithm: resilient_planner
+evaluation: {runs: 1000}
+sweep:
+  graph: [museum, office]
+  failure.in_execution: [{schedule: [6, 15, 28]}, {schedule: [4, 10, 18]}, {schedule: [3, 7, 13]}]
+  algorithm: [fhpe, resilient_planner]

@@ -1,0 +1,350 @@
+//! Planners: `optimal_paths` against brute force, `resilient_planner`'s gap to
+//! the optimum on random small instances, the paper's Fig. 4 toy, FHPE sanity.
+//!
+//! Fast tests run with `cargo test --release --test planners`; the speed
+//! figures with `cargo test --release --test planners -- --ignored --nocapture planner_speed`.
+
+use proptest::prelude::*;
+use rand_core::Rng;
+use rmures::algo::dense;
+use rmures::algo::fhpe::{FhpeParams, FhpePlanner};
+use rmures::algo::optimal_paths::{all_walks, optimum, plan_count};
+use rmures::algo::resilient_planner::{plan, ResilientPlannerParams};
+use rmures::algo::{Controller, ControllerFactory};
+use rmures::exact::{self, ExactLimits};
+use rmures::graph::{Graph, NodeId};
+use rmures::label::Label;
+use rmures::model::{
+    CaptureRule, ExecFailures, FailedRobots, FailureModel, Motion, Scenario, TargetModel,
+};
+use rmures::rng::{stream, unit_f64, Purpose};
+use std::sync::Arc;
+
+fn load(yaml: &str) -> Scenario {
+    let exp = rmures::config::load_text("inline.yaml", yaml, ".".as_ref(), "inline", &[]).unwrap();
+    exp.cells[0].scenario.clone()
+}
+
+fn fig4(rho: f64) -> Scenario {
+    // t_max = 2: with t_max = 1 every plan has E[T] = 1 (an uncaught target
+    // also counts T = t_max); with t_max = 2, E[T] = 2 - P(capture at step 1),
+    // since a capture at step 2 leaves T = 2 either way.
+    load(&format!(
+        "graph: fig4_toy\nrobots: {{count: 2, start: D}}\n\
+         target: {{motion: stationary, start: {{weights: {{A: 0.8, B: 0.2}}}}}}\n\
+         failure: {{in_execution: {rho}}}\nhorizon: 2\nalgorithm: resilient_planner\n"
+    ))
+}
+
+fn first_moves(s: &Scenario, paths: &[Vec<NodeId>]) -> Vec<String> {
+    let mut v: Vec<String> = paths
+        .iter()
+        .map(|p| s.graph.label(p[1]).to_string())
+        .collect();
+    v.sort();
+    v
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+    #[test]
+    fn fig4_disperse_exactly_below_quarter(rho in prop_oneof![0.0f64..0.24, 0.26f64..0.95]) {
+        let s = fig4(rho);
+        let (opt, e_opt, _) = optimum(&s).unwrap();
+        let (pl, _) = plan(&s, &ResilientPlannerParams::default());
+        let e_pl = exact::evaluate(&s, &pl, &ExactLimits::default()).unwrap().mean_capture_time;
+        let want: Vec<String> = if rho < 0.25 { vec!["A".into(), "B".into()] } else { vec!["A".into(), "A".into()] };
+        prop_assert_eq!(first_moves(&s, &opt), want.clone());
+        prop_assert_eq!(first_moves(&s, &pl), want);
+        let p_capture = if rho < 0.25 { 1.0 - rho } else { 0.8 * (1.0 - rho * rho) };
+        prop_assert!((e_opt - (2.0 - p_capture)).abs() < 1e-12);
+        prop_assert!((e_pl - e_opt).abs() < 1e-12);
+    }
+}
+
+/// A random connected graph on `n` nodes (a random tree plus extra edges).
+fn random_graph(rng: &mut impl Rng, n: usize) -> Graph {
+    let labels: Vec<Label> = (0..n).map(|i| Label::int(i as i64)).collect();
+    let mut edges = Vec::new();
+    for v in 1..n {
+        let u = (rng.next_u64() % v as u64) as usize;
+        edges.push((u, v));
+    }
+    let extra = (rng.next_u64() % 3) as usize;
+    for _ in 0..extra {
+        let u = (rng.next_u64() % n as u64) as usize;
+        let v = (rng.next_u64() % n as u64) as usize;
+        if u != v && !edges.contains(&(u, v)) && !edges.contains(&(v, u)) {
+            edges.push((u, v));
+        }
+    }
+    let e: Vec<(Label, Label)> = edges
+        .iter()
+        .map(|&(u, v)| (labels[u].clone(), labels[v].clone()))
+        .collect();
+    Graph::new("random", labels.clone(), &e, Some(labels[0].clone())).unwrap()
+}
+
+/// A random small instance; `k` picks the failure mode family.
+fn random_instance(seed: u64) -> Scenario {
+    let mut rng = stream(seed, 77, Purpose::Setup, 0);
+    let n = 4 + (rng.next_u64() % 4) as usize;
+    let g = Arc::new(random_graph(&mut rng, n));
+    let nr = 2 + (rng.next_u64() % 2) as usize;
+    let t_max = if nr == 2 {
+        2 + (rng.next_u64() % 3) as u32
+    } else {
+        2 + (rng.next_u64() % 2) as u32
+    };
+    let shared_start = rng.next_u64() % 2 == 0;
+    let starts: Vec<NodeId> = (0..nr)
+        .map(|_| {
+            if shared_start {
+                0
+            } else {
+                (rng.next_u64() % n as u64) as usize
+            }
+        })
+        .collect();
+    let mut start: Vec<f64> = (0..n).map(|_| unit_f64(&mut rng)).collect();
+    let tot: f64 = start.iter().sum();
+    start.iter_mut().for_each(|x| *x /= tot);
+    let motion = match rng.next_u64() % 4 {
+        0 => Motion::Stationary,
+        1 => Motion::ReactiveAdversarial,
+        _ => Motion::RandomWalk,
+    };
+    let pre: Vec<f64> = (0..nr).map(|_| 0.4 * unit_f64(&mut rng)).collect();
+    let mode = rng.next_u64() % 6;
+    let in_execution = match mode {
+        0 => ExecFailures::Schedule(vec![1 + (rng.next_u64() % t_max as u64) as u32]),
+        1 => ExecFailures::PerStep(vec![0.0; nr]),
+        _ => ExecFailures::PerStep((0..nr).map(|_| 0.3 * unit_f64(&mut rng)).collect()),
+    };
+    let failed_robots = if rng.next_u64() % 4 == 0 {
+        FailedRobots::StationarySensor
+    } else {
+        FailedRobots::Withdraw
+    };
+    let capture = if rng.next_u64() % 3 == 0 {
+        CaptureRule::NodeOrSwap
+    } else {
+        CaptureRule::Node
+    };
+    Scenario {
+        graph: g,
+        starts,
+        target: TargetModel::new(start, motion, 1),
+        failure: FailureModel {
+            predeployment: pre,
+            in_execution,
+            failed_robots,
+        },
+        capture,
+        t_max,
+    }
+}
+
+fn padded(s: &Scenario, mut p: Vec<Vec<NodeId>>) -> Vec<Vec<NodeId>> {
+    rmures::algo::pad_paths(&mut p, s.t_max);
+    p
+}
+
+#[test]
+fn dense_evaluator_matches_exact() {
+    for seed in 0..60 {
+        let s = random_instance(seed);
+        if dense::dense_exact_reason(&s).is_some() {
+            continue;
+        }
+        let walks: Vec<Vec<Vec<NodeId>>> = s.starts.iter().map(|&v| all_walks(&s, v)).collect();
+        for k in 0..5usize {
+            let paths: Vec<Vec<NodeId>> = walks
+                .iter()
+                .enumerate()
+                .map(|(i, w)| w[(k * 7 + i * 3) % w.len()].clone())
+                .collect();
+            let a = exact::evaluate(&s, &paths, &ExactLimits::default())
+                .unwrap()
+                .mean_capture_time;
+            let b = dense::mean_capture_time(&s, &padded(&s, paths));
+            assert!((a - b).abs() < 1e-9, "seed {seed}: exact {a} dense {b}");
+        }
+    }
+}
+
+#[test]
+fn optimal_paths_equals_brute_force() {
+    let mut checked = 0;
+    for seed in 100..140 {
+        let s = random_instance(seed);
+        let walks: Vec<Vec<Vec<NodeId>>> = s.starts.iter().map(|&v| all_walks(&s, v)).collect();
+        let total: usize = walks.iter().map(|w| w.len()).product();
+        if total > 20_000 {
+            continue;
+        }
+        // brute force: every joint plan, no symmetry reduction
+        let mut best = f64::INFINITY;
+        let mut idx = vec![0usize; walks.len()];
+        'outer: loop {
+            let plan: Vec<Vec<NodeId>> = idx
+                .iter()
+                .enumerate()
+                .map(|(r, &i)| walks[r][i].clone())
+                .collect();
+            best = best.min(
+                exact::evaluate(&s, &plan, &ExactLimits::default())
+                    .unwrap()
+                    .mean_capture_time,
+            );
+            for r in 0..idx.len() {
+                idx[r] += 1;
+                if idx[r] < walks[r].len() {
+                    continue 'outer;
+                }
+                idx[r] = 0;
+            }
+            break;
+        }
+        let (_, e, scored) = optimum(&s).unwrap();
+        assert!(
+            (e - best).abs() < 1e-10,
+            "seed {seed}: optimal_paths {e}, brute force {best}"
+        );
+        assert!(scored as f64 <= plan_count(&s) + 0.5);
+        checked += 1;
+    }
+    assert!(checked >= 20, "only {checked} instances small enough");
+}
+
+#[test]
+fn resilient_planner_gap_to_optimum() {
+    let mut gaps = Vec::new();
+    let mut seed = 1000;
+    while gaps.len() < 100 {
+        seed += 1;
+        let s = random_instance(seed);
+        if plan_count(&s) > 30_000.0 {
+            continue;
+        }
+        let (_, e_opt, _) = optimum(&s).unwrap();
+        let (pl, _) = plan(&s, &ResilientPlannerParams::default());
+        for (p, &st) in pl.iter().zip(&s.starts) {
+            assert_eq!(p[0], st);
+            assert!(p.windows(2).all(|w| s.graph.is_move(w[0], w[1])));
+        }
+        let e = exact::evaluate(&s, &pl, &ExactLimits::default())
+            .unwrap()
+            .mean_capture_time;
+        assert!(e >= e_opt - 1e-9, "seed {seed}: planner below the optimum?");
+        gaps.push(((e - e_opt) / e_opt, seed));
+    }
+    let mean = gaps.iter().map(|g| g.0).sum::<f64>() / gaps.len() as f64;
+    let worst = gaps
+        .iter()
+        .cloned()
+        .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a });
+    let optimal = gaps.iter().filter(|g| g.0 < 1e-9).count();
+    println!(
+        "resilient_planner vs optimal_paths on {} random instances: mean relative gap {:.4}%, worst {:.4}% (seed {}), optimal in {}",
+        gaps.len(),
+        100.0 * mean,
+        100.0 * worst.0,
+        worst.1,
+        optimal
+    );
+    assert!(mean < 0.01, "mean gap {mean}");
+    assert!(worst.0 < 0.10, "worst gap {:?}", worst);
+}
+
+fn line_scenario(target_at: usize, n: usize, t_max: u32) -> Scenario {
+    let labels: Vec<Label> = (0..n).map(|i| Label::int(i as i64)).collect();
+    let e: Vec<(Label, Label)> = (1..n)
+        .map(|i| (labels[i - 1].clone(), labels[i].clone()))
+        .collect();
+    let g = Arc::new(Graph::new("line", labels.clone(), &e, Some(labels[0].clone())).unwrap());
+    let mut start = vec![0.0; n];
+    start[target_at] = 1.0;
+    Scenario {
+        graph: g,
+        starts: vec![0, 0],
+        target: TargetModel::new(start, Motion::Stationary, 1),
+        failure: FailureModel::none(2),
+        capture: CaptureRule::Node,
+        t_max,
+    }
+}
+
+fn rollout(s: &Scenario, f: &FhpePlanner) -> Vec<Vec<NodeId>> {
+    let mut c = f.start(stream(0, 0, Purpose::Policy, 0));
+    let mut pos = s.starts.clone();
+    let mut next = pos.clone();
+    let mut paths: Vec<Vec<NodeId>> = pos.iter().map(|&p| vec![p]).collect();
+    for t in 1..=s.t_max {
+        c.step(t, &pos, &mut next);
+        for i in 0..pos.len() {
+            assert!(s.graph.is_move(pos[i], next[i]), "illegal move");
+            pos[i] = next[i];
+            paths[i].push(pos[i]);
+        }
+    }
+    paths
+}
+
+#[test]
+fn fhpe_goes_to_a_known_stationary_target() {
+    // 4 hops away, within the horizon h = 5: straight there
+    let s = line_scenario(4, 10, 12);
+    let f = FhpePlanner::new(&s, &FhpeParams::default());
+    let paths = rollout(&s, &f);
+    assert_eq!(&paths[0][..5], &[0, 1, 2, 3, 4], "{paths:?}");
+    let e = exact::evaluate(&s, &paths, &ExactLimits::default()).unwrap();
+    assert_eq!(e.mean_capture_time, 4.0);
+    // 8 hops away, beyond the horizon: no walk sees any mass, every score
+    // ties and the lexicographically smallest walk (stay at node 0) wins.
+    // This is FHPE as specified (baselines.md section 7), a known weakness.
+    let s = line_scenario(8, 10, 12);
+    let f = FhpePlanner::new(&s, &FhpeParams::default());
+    let paths = rollout(&s, &f);
+    assert!(paths.iter().all(|p| p.iter().all(|&v| v == 0)), "{paths:?}");
+}
+
+#[test]
+fn fhpe_is_deterministic_and_legal_on_museum() {
+    let s = load("graph: museum\nrobots: {count: 3}\ntarget: {motion: random_walk}\nhorizon: 30\nalgorithm: fhpe\n");
+    let f1 = FhpePlanner::new(&s, &FhpeParams::default());
+    let f2 = FhpePlanner::new(&s, &FhpeParams::default());
+    let a = rollout(&s, &f1);
+    let b = rollout(&s, &f2);
+    let c = rollout(&s, &f1); // from the cache
+    assert_eq!(a, b);
+    assert_eq!(a, c);
+    // the robots spread out rather than moving as one
+    assert!(a[0] != a[1] || a[1] != a[2]);
+    assert!(f1.is_deterministic());
+}
+
+#[test]
+fn fhpe_two_robots_split_two_rooms() {
+    // fig4 toy without failures: target at A (0.8) or B (0.2); sequential
+    // allocation sends robot 1 to A and robot 2 to B
+    let s = fig4(0.0);
+    let f = FhpePlanner::new(
+        &s,
+        &FhpeParams {
+            horizon: 2,
+            discount: 0.98,
+        },
+    );
+    let paths = rollout(&s, &f);
+    assert_eq!(s.graph.label(paths[0][1]).to_string(), "A");
+    assert_eq!(s.graph.label(paths[1][1]).to_string(), "B");
+}
+
+#[test]
+#[ignore]
+fn planner_speed() {
+    for n in [3, 5] {
+        println!("{}", rmures::algo::planner_bench::report(n).unwrap());
+    }
+}
