@@ -14,6 +14,8 @@
 //! `M_{a-1}` through `a..=b+1` and taking the dot product with `W_{b+1}`.
 //! The figures agree with [`crate::exact::evaluate`] to rounding (tested).
 
+#![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
+
 use crate::graph::{Graph, NodeId};
 use crate::model::{CaptureRule, ExecFailures, Motion, Scenario};
 

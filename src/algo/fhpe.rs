@@ -24,6 +24,8 @@
 //! deterministic; decisions are memoised in a trie over position histories
 //! shared by all episodes of a cell (identical histories are planned once).
 
+#![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
+
 use super::{Algorithm, Controller, ControllerFactory, Policy, PrepareContext, Prepared};
 use crate::graph::{Graph, NodeId};
 use crate::model::{Motion, Scenario};

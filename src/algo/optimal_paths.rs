@@ -9,6 +9,8 @@
 //! scored; the optimum is unchanged. `check` refuses scenarios whose reduced
 //! plan count exceeds `max_plans`. For tests and tiny instances only.
 
+#![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
+
 use super::{paths_to_json, Algorithm, Policy, PrepareContext, Prepared};
 use crate::exact::{self, ExactLimits};
 use crate::graph::NodeId;

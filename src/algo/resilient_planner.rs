@@ -28,6 +28,8 @@
 //! Everything is deterministic (iteration budgets, no clocks; ties keep the
 //! incumbent, then the first candidate in graph order).
 
+#![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
+
 use super::dense::{dense_exact_reason, Dense, SparseDelta, Tables, MAX_DENSE_ROBOTS};
 use super::{pad_paths, paths_to_json, Algorithm, Policy, PrepareContext, Prepared};
 use crate::exact::{self, ExactLimits};
@@ -47,6 +49,8 @@ pub struct ResilientPlannerParams {
     pub max_sweeps: usize,
     /// Most exact evaluations of the final polish (stationary sensors with in-execution failures only).
     pub polish_evaluations: usize,
+    /// Rounds of ruin and recreate (re-build each robot's path against the others, polish, keep if better).
+    pub rebuilds: usize,
 }
 
 impl Default for ResilientPlannerParams {
@@ -56,6 +60,7 @@ impl Default for ResilientPlannerParams {
             window: 4,
             max_sweeps: 30,
             polish_evaluations: 3000,
+            rebuilds: 0,
         }
     }
 }
@@ -78,6 +83,8 @@ pub struct PlanStats {
     pub candidates: u64,
     /// Exact evaluations in the polish.
     pub polish_evaluations: usize,
+    /// Ruin-and-recreate rebuilds that improved the plan.
+    pub rebuilds_kept: usize,
 }
 
 impl Algorithm for ResilientPlanner {
@@ -136,6 +143,7 @@ impl Algorithm for ResilientPlanner {
         extras.insert("sweeps".into(), stats.sweeps.into());
         extras.insert("accepted_moves".into(), stats.accepted.into());
         extras.insert("candidates_scored".into(), stats.candidates.into());
+        extras.insert("rebuilds_kept".into(), stats.rebuilds_kept.into());
         if approx {
             extras.insert("polish_evaluations".into(), stats.polish_evaluations.into());
         }
@@ -166,6 +174,25 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
         p.max_sweeps,
         &mut stats,
     );
+    // ruin and recreate: re-build one robot's path against the others, polish, keep if better
+    for _ in 0..p.rebuilds {
+        let mut better = false;
+        for r in 0..d.nr {
+            let mut cand = tables.paths.clone();
+            construct_robot(&mut d, &mut cand, r, p.construct_horizon.max(1));
+            let mut t2 = Tables::new(&mut d, cand);
+            local_search(&mut d, &mut t2, p.window.max(1), p.max_sweeps, &mut stats);
+            let cur = tables.mean_capture_time();
+            if t2.mean_capture_time() < cur - 1e-10 * cur.max(1.0) {
+                tables = t2;
+                stats.rebuilds_kept += 1;
+                better = true;
+            }
+        }
+        if !better {
+            break;
+        }
+    }
     stats.planned = tables.mean_capture_time();
     let mut paths = tables.paths;
     if approx {
@@ -187,42 +214,52 @@ fn team_at(paths: &[Vec<NodeId>], t: usize, r: usize, x: NodeId, out: &mut Vec<N
 fn construct(d: &mut Dense, h: usize) -> Vec<Vec<NodeId>> {
     let s = d.s;
     let tm = s.t_max as usize;
-    let nr = d.nr;
     let mut paths: Vec<Vec<NodeId>> = s.starts.iter().map(|&v| vec![v; tm + 1]).collect();
+    for i in 0..d.nr {
+        construct_robot(d, &mut paths, i, h);
+    }
+    paths
+}
+
+/// Re-builds robot `i`'s whole path by the construction, the others fixed.
+fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize) {
+    let s = d.s;
+    let tm = s.t_max as usize;
     let len = d.len();
     let mut bufs = vec![vec![0.0; len]; h + 1];
     let mut scratch = vec![0.0; len];
     let (mut prev, mut pos) = (Vec::new(), Vec::new());
-    for i in 0..nr {
-        d.initial(&mut bufs[0]);
-        for t in 1..=tm {
-            let depth = h.min(tm + 1 - t);
-            let mut best = (f64::INFINITY, paths[i][t - 1]);
-            let mut walk = vec![0; depth];
-            construct_dfs(
-                d,
-                &paths,
-                i,
-                t,
-                depth,
-                0,
-                0.0,
-                &mut walk,
-                &mut bufs,
-                &mut scratch,
-                &mut best,
-            );
-            let x = best.1;
-            for q in paths[i][t..].iter_mut() {
-                *q = x;
-            }
-            team_at(&paths, t - 1, i, paths[i][t - 1], &mut prev);
-            team_at(&paths, t, i, x, &mut pos);
-            scratch.copy_from_slice(&bufs[0]);
-            d.step(t as u32, &prev, &pos, &mut scratch, &mut bufs[0]);
-        }
+    let start = paths[i][0];
+    for q in paths[i].iter_mut() {
+        *q = start;
     }
-    paths
+    d.initial(&mut bufs[0]);
+    for t in 1..=tm {
+        let depth = h.min(tm + 1 - t);
+        let mut best = (f64::INFINITY, paths[i][t - 1]);
+        let mut walk = vec![0; depth];
+        construct_dfs(
+            d,
+            paths,
+            i,
+            t,
+            depth,
+            0,
+            0.0,
+            &mut walk,
+            &mut bufs,
+            &mut scratch,
+            &mut best,
+        );
+        let x = best.1;
+        for q in paths[i][t..].iter_mut() {
+            *q = x;
+        }
+        team_at(paths, t - 1, i, paths[i][t - 1], &mut prev);
+        team_at(paths, t, i, x, &mut pos);
+        scratch.copy_from_slice(&bufs[0]);
+        d.step(t as u32, &prev, &pos, &mut scratch, &mut bufs[0]);
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
