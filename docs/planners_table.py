@@ -18,10 +18,14 @@ def paper(name, key):
 
 
 def load(dirname):
-    p = os.path.join(res_dir, dirname, "results.json")
-    if not os.path.exists(p):
-        return []
-    return json.load(open(p))["cells"]
+    """Cells of results/DIRNAME and of results/DIRNAME_<graph>_n<N> (split runs)."""
+    out = []
+    for d in sorted(os.listdir(res_dir)):
+        if d == dirname or d.startswith(dirname + "_"):
+            p = os.path.join(res_dir, d, "results.json")
+            if os.path.exists(p):
+                out += json.load(open(p))["cells"]
+    return out
 
 
 def rs(c):
