@@ -104,12 +104,14 @@ struct Trie {
 /// The FHPE team planner (a [`ControllerFactory`]).
 pub struct FhpePlanner {
     graph: Arc<Graph>,
-    motion: Motion,
     prior: Vec<f64>,
     h: usize,
     discounts: Vec<f64>,
     sorted_nb: Vec<Vec<NodeId>>,
     cache: Mutex<Trie>,
+    // the belief motion's successor table (CSR), in `for_each_successor` order
+    succ_start: Vec<usize>,
+    succ: Vec<(u32, f64)>,
 }
 
 impl FhpePlanner {
@@ -127,12 +129,19 @@ impl FhpePlanner {
                 nb
             })
             .collect();
+        let motion = if s.target.motion.is_reactive() {
+            Motion::RandomWalk
+        } else {
+            s.target.motion.clone()
+        };
+        let (mut succ_start, mut succ) = (vec![0], Vec::new());
+        for u in 0..g.num_nodes() {
+            motion.for_each_successor(&g, u, |v, p| succ.push((v as u32, p)));
+            succ_start.push(succ.len());
+        }
         FhpePlanner {
-            motion: if s.target.motion.is_reactive() {
-                Motion::RandomWalk
-            } else {
-                s.target.motion.clone()
-            },
+            succ_start,
+            succ,
             prior: s.target.start.clone(),
             h: p.horizon,
             discounts: (0..=p.horizon).map(|k| p.discount.powi(k as i32)).collect(),
@@ -149,8 +158,9 @@ impl FhpePlanner {
         out.iter_mut().for_each(|x| *x = 0.0);
         for (u, &mu) in m.iter().enumerate() {
             if mu != 0.0 {
-                self.motion
-                    .for_each_successor(&self.graph, u, |v, p| out[v] += mu * p);
+                for &(v, p) in &self.succ[self.succ_start[u]..self.succ_start[u + 1]] {
+                    out[v as usize] += mu * p;
+                }
             }
         }
     }
