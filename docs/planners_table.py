@@ -86,7 +86,7 @@ print("\n### Planning time per cell (resilient_planner, one thread, shared machi
 print("| experiment | graph | N | rho | prepare seconds |")
 print("|---|---|---|---|---|")
 for d in sorted(os.listdir(res_dir)):
-    if not d.endswith("resilient_planner"):
+    if "resilient_planner" not in d:
         continue
     tp = os.path.join(res_dir, d, "timings.json")
     if not os.path.exists(tp):
