@@ -352,25 +352,3 @@ fn planner_speed() {
         println!("{}", rmures::algo::planner_bench::report(n).unwrap());
     }
 }
-
-#[test]
-#[ignore]
-fn debug_seed() {
-    let s = random_instance(1036);
-    println!(
-        "{:?}\nstarts {:?} tmax {} motion {:?} fail {:?} cap {:?} start {:?}",
-        s.graph.edges(),
-        s.starts,
-        s.t_max,
-        s.target.motion,
-        s.failure,
-        s.capture,
-        s.target.start
-    );
-    let (o, e, _) = optimum(&s).unwrap();
-    let (pl, st) = plan(&s, &ResilientPlannerParams::default());
-    let e2 = exact::evaluate(&s, &pl, &ExactLimits::default())
-        .unwrap()
-        .mean_capture_time;
-    println!("opt {e} {o:?}\nplan {e2} {pl:?} {st:?}");
-}
