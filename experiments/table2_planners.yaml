@@ -5,7 +5,8 @@
 # 1000 Monte Carlo runs plus the exact RS (fixed paths; FHPE by one rollout
 # per alive set). Run:
 #   cargo run --release -- run experiments/table2_planners.yaml --out results/table2_planners
-#   (one algorithm: add --set algorithm=fhpe or --set algorithm=resilient_planner)
+#   (one algorithm: a copy of this file without the `algorithm:` sweep key, and
+#   `algorithm: fhpe` or `algorithm: resilient_planner`; a sweep key cannot be --set)
 name: table2_planners
 seed: 1
 graph: museum

@@ -20,7 +20,7 @@ algorithm:
     horizon: 5
     discount: 0.98
 evaluation:
-  runs: 200
+  runs: 1000
 sweep:
   graph:
   - office
