@@ -250,7 +250,7 @@ fn cases() -> Vec<(&'static str, String, &'static str, Option<usize>)> {
         (
             "unknown algorithm",
             r("fixed_paths:", "fixed_path:"),
-            "unknown variant `fixed_path`, expected `fixed_paths` or `random_walk`",
+            "unknown variant `fixed_path`, expected one of `fixed_paths`, `random_walk`",
             Some(5),
         ),
         (
