@@ -377,7 +377,11 @@ pub const MAX_ENUMERATED_ROBOTS: usize = 16;
 
 /// The trajectory of a deterministic controller when only the robots of
 /// `alive` function (the others stay on their start nodes), `t = 0..=t_max`.
-pub fn rollout(s: &Scenario, factory: &dyn ControllerFactory, alive: u64) -> Result<Vec<Vec<NodeId>>, ExactError> {
+pub fn rollout(
+    s: &Scenario,
+    factory: &dyn ControllerFactory,
+    alive: u64,
+) -> Result<Vec<Vec<NodeId>>, ExactError> {
     let nr = s.num_robots();
     let mut c = factory.start(crate::rng::stream(0, 0, crate::rng::Purpose::Policy, 0));
     let mut pos = s.starts.clone();
@@ -389,7 +393,9 @@ pub fn rollout(s: &Scenario, factory: &dyn ControllerFactory, alive: u64) -> Res
         for i in 0..nr {
             if alive >> i & 1 == 1 {
                 if next[i] >= s.num_nodes() || !s.graph.is_move(pos[i], next[i]) {
-                    return Err(ExactError::BadPaths(format!("the controller moved robot {i} off the graph's edges at step {t}")));
+                    return Err(ExactError::BadPaths(format!(
+                        "the controller moved robot {i} off the graph's edges at step {t}"
+                    )));
                 }
                 pos[i] = next[i];
             }
@@ -403,7 +409,11 @@ pub fn rollout(s: &Scenario, factory: &dyn ControllerFactory, alive: u64) -> Res
 /// pre-deployment failures: one rollout per alive set, each evaluated
 /// exactly with that set's robots certain to function, weighted by the
 /// set's probability (baselines.md section 0).
-pub fn evaluate_controller(s: &Scenario, factory: &dyn ControllerFactory, limits: &ExactLimits) -> Result<ExactResult, ExactError> {
+pub fn evaluate_controller(
+    s: &Scenario,
+    factory: &dyn ControllerFactory,
+    limits: &ExactLimits,
+) -> Result<ExactResult, ExactError> {
     if !factory.is_deterministic() {
         return Err(ExactError::NotExact("the policy is stochastic".into()));
     }
@@ -440,7 +450,9 @@ pub fn evaluate_controller(s: &Scenario, factory: &dyn ControllerFactory, limits
         }
         let paths = rollout(s, factory, alive)?;
         let mut sub = s.clone();
-        sub.failure.predeployment = (0..nr).map(|i| if alive >> i & 1 == 1 { 0.0 } else { 1.0 }).collect();
+        sub.failure.predeployment = (0..nr)
+            .map(|i| if alive >> i & 1 == 1 { 0.0 } else { 1.0 })
+            .collect();
         let r = evaluate(&sub, &paths, limits)?;
         total.mean_capture_time += p * r.mean_capture_time;
         total.capture_probability += p * r.capture_probability;

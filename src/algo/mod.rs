@@ -12,9 +12,11 @@
 
 mod fixed_paths;
 mod random_walk;
+pub mod vdn;
 
 pub use fixed_paths::{FixedPathsAlgorithm, FixedPathsParams};
 pub use random_walk::{RandomWalkAlgorithm, RandomWalkParams};
+pub use vdn::{LearnerAlgorithm, LearnerParams};
 
 use crate::config::tagged::{params_or_default, Tagged};
 use crate::graph::NodeId;
@@ -31,14 +33,20 @@ pub enum AlgorithmSpec {
     FixedPaths(FixedPathsParams),
     /// Searchers that move uniformly at random.
     RandomWalk(RandomWalkParams),
+    /// V2DN: value decomposition with log-sum-exp mixing (the paper's method).
+    V2dn(LearnerParams),
+    /// VDN: value decomposition with sum mixing.
+    Vdn(LearnerParams),
 }
 
 impl Tagged for AlgorithmSpec {
     const WHAT: &'static str = "an algorithm";
-    const NAMES: &'static [&'static str] = &["fixed_paths", "random_walk"];
+    const NAMES: &'static [&'static str] = &["fixed_paths", "random_walk", "v2dn", "vdn"];
     fn from_name(name: &str) -> Option<Self> {
         match name {
             "random_walk" => Some(AlgorithmSpec::RandomWalk(RandomWalkParams::default())),
+            "v2dn" => Some(AlgorithmSpec::V2dn(LearnerParams::default())),
+            "vdn" => Some(AlgorithmSpec::Vdn(LearnerParams::default())),
             _ => None,
         }
     }
@@ -46,6 +54,8 @@ impl Tagged for AlgorithmSpec {
         Ok(match name {
             "fixed_paths" => AlgorithmSpec::FixedPaths(map.next_value()?),
             "random_walk" => AlgorithmSpec::RandomWalk(params_or_default(map)?),
+            "v2dn" => AlgorithmSpec::V2dn(params_or_default(map)?),
+            "vdn" => AlgorithmSpec::Vdn(params_or_default(map)?),
             other => return Err(serde::de::Error::unknown_variant(other, Self::NAMES)),
         })
     }
@@ -58,6 +68,8 @@ impl Serialize for AlgorithmSpec {
         match self {
             AlgorithmSpec::FixedPaths(p) => single_entry(s, "fixed_paths", p),
             AlgorithmSpec::RandomWalk(p) => single_entry(s, "random_walk", p),
+            AlgorithmSpec::V2dn(p) => single_entry(s, "v2dn", p),
+            AlgorithmSpec::Vdn(p) => single_entry(s, "vdn", p),
         }
     }
 }
@@ -68,6 +80,14 @@ impl AlgorithmSpec {
         match self {
             AlgorithmSpec::FixedPaths(p) => Box::new(FixedPathsAlgorithm(p.clone())),
             AlgorithmSpec::RandomWalk(p) => Box::new(RandomWalkAlgorithm(p.clone())),
+            AlgorithmSpec::V2dn(p) => Box::new(LearnerAlgorithm {
+                params: p.clone(),
+                v2dn: true,
+            }),
+            AlgorithmSpec::Vdn(p) => Box::new(LearnerAlgorithm {
+                params: p.clone(),
+                v2dn: false,
+            }),
         }
     }
     /// The algorithm's name as results.json writes it.
