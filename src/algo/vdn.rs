@@ -124,7 +124,7 @@ impl Default for LearnerParams {
             epsilon: 0.1,
             beta: 0.9,
             optimizer: OptimizerChoice::Sgd,
-            grad_clip: None,
+            grad_clip: Some(10.0),
             seed_offset: 0,
             td_target: TdTarget::Sarsa,
             train_failures: None,
@@ -1068,4 +1068,188 @@ pub fn bench_training(epochs: u64) -> anyhow::Result<String> {
         steps as f64 / secs,
         log.tail_means().mean_squared_td_error
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::graph::Graph;
+    use crate::label::Label;
+    use crate::model::{FailedRobots, TargetModel};
+    use crate::nn::mlp::tests::{clear_kinks, derivative, fd_step, rel_err};
+    use proptest::prelude::*;
+    use rand_core::SeedableRng;
+    use std::sync::Arc;
+
+    /// A random connected graph on `n` nodes: a random tree plus a few chords.
+    fn random_graph(n: usize, rng: &mut ChaCha8Rng) -> Graph {
+        let labels: Vec<Label> = (0..n).map(|i| Label::int(i as i64 + 1)).collect();
+        let mut edges = Vec::new();
+        for v in 1..n {
+            let u = below(rng, v);
+            edges.push((labels[u].clone(), labels[v].clone()));
+        }
+        for _ in 0..n / 2 {
+            let (a, b) = (below(rng, n), below(rng, n));
+            let e = (labels[a.min(b)].clone(), labels[a.max(b)].clone());
+            if a != b
+                && !edges
+                    .iter()
+                    .any(|x| *x == e || (x.1.clone(), x.0.clone()) == e)
+            {
+                edges.push(e);
+            }
+        }
+        Graph::new("random", labels, &edges, None).unwrap()
+    }
+
+    /// Dense input `[s_k ; onehot(dest)]` of robot `r`'s transition `k`.
+    fn dense_input(rec: &EpisodeRecord, r: usize, k: usize, n: usize, beta: f64) -> Vec<f64> {
+        let mut x = vec![0.0; 2 * n];
+        for &p in &rec.pos[r][..=k] {
+            x[..n].iter_mut().for_each(|v| *v *= beta);
+            x[p] += 1.0;
+        }
+        x[n + rec.dest[r][k]] = 1.0;
+        x
+    }
+
+    /// The per-episode TD loss from scratch: dense forward passes on the
+    /// explicit encodings, the mixer, fixed targets `y`.
+    fn dense_loss(
+        nets: &[Mlp],
+        rec: &EpisodeRecord,
+        mixer: TeamMixer,
+        p: &LearnerParams,
+        n: usize,
+        y: &[f64],
+    ) -> f64 {
+        let mut sq = 0.0;
+        for (k, &yk) in y.iter().enumerate() {
+            let mut q = Vec::new();
+            for (r, net) in nets.iter().enumerate() {
+                if rec.len[r] > k {
+                    let mut c = net.new_cache();
+                    q.push(net.forward(&dense_input(rec, r, k, n, p.beta), &mut c)[0]);
+                }
+            }
+            let mut w = vec![0.0; q.len()];
+            let mut s = vec![0.0; q.len()];
+            sq += (yk - mixer.mix(&q, &mut w, &mut s)).powi(2);
+        }
+        match p.loss {
+            LossForm::Mean => sq / y.len() as f64,
+            LossForm::HalfSum => 0.5 * sq,
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn check_gradient(
+        n: usize,
+        robots: usize,
+        hidden: usize,
+        beta: f64,
+        v2dn: bool,
+        temperature: f64,
+        max_target: bool,
+        half_sum: bool,
+        seed: u64,
+    ) -> Result<(), TestCaseError> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let g = Arc::new(random_graph(n, &mut rng));
+        let s = Scenario {
+            graph: g,
+            starts: vec![0; robots],
+            target: TargetModel::new(vec![1.0 / n as f64; n], Motion::RandomWalk, 1),
+            failure: FailureModel {
+                predeployment: vec![0.2; robots],
+                in_execution: ExecFailures::PerStep(vec![0.15; robots]),
+                failed_robots: FailedRobots::Withdraw,
+            },
+            capture: CaptureRule::Node,
+            t_max: 2 * n as u32,
+        };
+        let p = LearnerParams {
+            hidden,
+            beta,
+            epsilon: 0.5,
+            td_target: if max_target {
+                TdTarget::Max
+            } else {
+                TdTarget::Sarsa
+            },
+            loss: if half_sum {
+                LossForm::HalfSum
+            } else {
+                LossForm::Mean
+            },
+            ..LearnerParams::default()
+        };
+        let mixer = if v2dn {
+            TeamMixer::LogSumExp { temperature }
+        } else {
+            TeamMixer::Sum
+        };
+        let ctx = PrepareContext { seed, cell_key: 3 };
+        let mut tr = Trainer::new(&s, &p, mixer, true, &ctx);
+        // parameters uniform in [-1, 1] so that every unit is active somewhere
+        for net in tr.nets.iter_mut() {
+            for w in net.params_mut() {
+                *w = 2.0 * unit_f64(&mut rng) - 1.0;
+            }
+        }
+        tr.sample_episode(&mut rng, p.epsilon);
+        prop_assume!(tr.rec.steps() > 0);
+        let y = tr.td_targets();
+        for r in 0..robots {
+            let xs: Vec<Vec<f64>> = (0..tr.rec.len[r])
+                .map(|k| dense_input(&tr.rec, r, k, n, beta))
+                .collect();
+            let xr: Vec<&[f64]> = xs.iter().map(Vec::as_slice).collect();
+            prop_assume!(clear_kinks(&mut tr.nets[r], &xr));
+        }
+        tr.refresh_forward();
+        let base = tr.loss(&y);
+        let dense = dense_loss(&tr.nets, &tr.rec, mixer, &p, n, &y);
+        prop_assert!(rel_err(base, dense) < 1e-10, "{base} vs {dense}");
+        let mut grad = vec![0.0; tr.nets[0].num_params()];
+        for r in 0..robots {
+            tr.gradient(r, &y, &mut grad);
+            let xs: Vec<Vec<f64>> = (0..tr.rec.len[r])
+                .map(|k| dense_input(&tr.rec, r, k, n, beta))
+                .collect();
+            let xr: Vec<&[f64]> = xs.iter().map(Vec::as_slice).collect();
+            let mut probe = tr.nets.clone();
+            for (j, &a) in grad.iter().enumerate() {
+                let p0 = tr.nets[r].params()[j];
+                let fd = derivative(p0, fd_step(&tr.nets[r], j, &xr), |v| {
+                    probe[r].params_mut()[j] = v;
+                    dense_loss(&probe, &tr.rec, mixer, &p, n, &y)
+                });
+                probe[r].params_mut()[j] = p0;
+                prop_assert!(rel_err(a, fd) < 1e-5, "robot {r} param {j}: {a} vs fd {fd}");
+            }
+        }
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+        /// The full per-episode TD loss (encoder recursion, mixer, fixed
+        /// targets) against fourth-order central differences, every parameter.
+        #[test]
+        fn episode_loss_gradient_matches_finite_differences(
+            n in 2usize..6,
+            robots in 1usize..4,
+            hidden in 1usize..6,
+            beta in 0.0f64..0.95,
+            v2dn in any::<bool>(),
+            temperature in prop_oneof![Just(1.0), 0.5f64..20.0],
+            max_target in any::<bool>(),
+            half_sum in any::<bool>(),
+            seed in any::<u64>(),
+        ) {
+            check_gradient(n, robots, hidden, beta, v2dn, temperature, max_target, half_sum, seed)?;
+        }
+    }
 }

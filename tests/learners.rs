@@ -1,0 +1,142 @@
+//! V2DN / VDN learners: the Fig. 4 crossover via the exact evaluator,
+//! determinism of training, weights round trip, and (ignored) speed.
+
+use rmures::algo::vdn::{greedy_paths_from_weights, LearnerWeights};
+use rmures::config::load_text;
+use rmures::runner::{run, RunOutput};
+
+fn run_yaml(yaml: &str, sets: &[&str]) -> RunOutput {
+    let sets: Vec<_> = sets.iter().map(|s| s.parse().unwrap()).collect();
+    let exp = load_text("inline.yaml", yaml, ".".as_ref(), "inline", &sets).unwrap();
+    run(&exp, &Default::default(), &()).unwrap()
+}
+
+const FIG4: &str = r#"
+graph: fig4_toy
+robots: {count: 2, start: D}
+target: {motion: stationary, start: {weights: {A: 0.8, B: 0.2}}}
+failure: {in_execution: 0.1}
+horizon: 1
+algorithm: {fixed_paths: {paths: [[D, A], [D, B]]}}
+evaluation: {runs: 200}
+"#;
+
+/// Disperse (A + B) captures w.p. 1 - rho, both to A w.p. 0.8 (1 - rho^2):
+/// dispersing is better exactly when rho < 0.25.
+#[test]
+fn fig4_crossover_at_quarter_is_exact() {
+    for rho in [0.0, 0.05, 0.1, 0.2, 0.24, 0.25, 0.26, 0.3, 0.4, 0.6, 0.9] {
+        let r = format!("failure.in_execution={rho}");
+        let disp = run_yaml(FIG4, &[&r]).cells[0]
+            .exact_capture_probability
+            .unwrap();
+        let cong = run_yaml(FIG4, &[&r, "algorithm.fixed_paths.paths=[[D, A], [D, A]]"]).cells[0]
+            .exact_capture_probability
+            .unwrap();
+        assert!((disp - (1.0 - rho)).abs() < 1e-12, "rho {rho}: {disp}");
+        assert!(
+            (cong - 0.8 * (1.0 - rho * rho)).abs() < 1e-12,
+            "rho {rho}: {cong}"
+        );
+        if rho < 0.25 {
+            assert!(disp > cong, "rho {rho}");
+        } else if rho > 0.25 {
+            assert!(disp < cong, "rho {rho}");
+        } else {
+            assert!((disp - cong).abs() < 1e-12);
+        }
+    }
+}
+
+const SMALL: &str = r#"
+graph: {grid: {width: 3, height: 3}}
+robots: {count: 3, start: 1}
+target: {motion: random_walk, start: uniform_excluding_depot_neighbourhood}
+failure: {predeployment: 0.2, in_execution: 0.05}
+horizon: 2n
+algorithm: {v2dn: {epochs: 300, hidden: 8}}
+evaluation: {runs: 200}
+seed: 7
+"#;
+
+#[test]
+fn training_is_deterministic() {
+    for algo in [
+        "algorithm={v2dn: {epochs: 300, hidden: 8}}",
+        "algorithm={vdn: {epochs: 300, hidden: 8, td_target: max, optimizer: adam}}",
+    ] {
+        let a = run_yaml(SMALL, &[algo]);
+        let b = run_yaml(SMALL, &[algo]);
+        let ja = serde_json::to_string(&a.cells).unwrap();
+        let jb = serde_json::to_string(&b.cells).unwrap();
+        assert_eq!(ja, jb);
+        let wa: Vec<_> = a
+            .artifacts
+            .iter()
+            .map(|(_, x)| x.contents.clone())
+            .collect();
+        let wb: Vec<_> = b
+            .artifacts
+            .iter()
+            .map(|(_, x)| x.contents.clone())
+            .collect();
+        assert_eq!(wa, wb);
+        assert!(a.cells[0].extras.contains_key("greedy_paths"));
+        // another seed trains differently
+        let c = run_yaml(SMALL, &[algo, "seed=8"]);
+        let wc: Vec<_> = c
+            .artifacts
+            .iter()
+            .map(|(_, x)| x.contents.clone())
+            .collect();
+        assert_ne!(wa, wc);
+    }
+}
+
+#[test]
+fn weights_replay_gives_the_greedy_paths() {
+    let out = run_yaml(SMALL, &[]);
+    let (_, art) = out
+        .artifacts
+        .iter()
+        .find(|(_, a)| a.file_name == "weights.json")
+        .unwrap();
+    let w = LearnerWeights::from_json(std::str::from_utf8(&art.contents).unwrap()).unwrap();
+    // same scenario, another failure model: same paths (the policy ignores failures)
+    let exp = load_text(
+        "inline.yaml",
+        SMALL,
+        ".".as_ref(),
+        "inline",
+        &["failure.predeployment=0.5".parse().unwrap()],
+    )
+    .unwrap();
+    let paths = greedy_paths_from_weights(&w, &exp.cells[0].scenario).unwrap();
+    let labels: Vec<Vec<serde_json::Value>> = paths
+        .iter()
+        .map(|p| {
+            p.iter()
+                .map(|&v| serde_json::to_value(exp.cells[0].scenario.graph.label(v)).unwrap())
+                .collect()
+        })
+        .collect();
+    assert_eq!(
+        serde_json::to_value(&labels).unwrap(),
+        out.cells[0].extras["greedy_paths"]
+    );
+    let csv = out
+        .artifacts
+        .iter()
+        .find(|(_, a)| a.file_name == "learning_curve.csv")
+        .unwrap();
+    let text = std::str::from_utf8(&csv.1.contents).unwrap();
+    assert!(text.starts_with("epoch,return,mean_squared_td_error\n"));
+    assert_eq!(text.lines().count(), 1 + 3);
+}
+
+/// Paper-scale training time: `cargo test --release --test learners -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn bench_paper_scale_training() {
+    print!("{}", rmures::algo::vdn::bench_training(30_000).unwrap());
+}
