@@ -572,9 +572,9 @@ impl<'a> Trainer<'a> {
             return;
         }
         let mut z: Vec<f64> = Vec::with_capacity(nr * h);
-        for i in 0..nr {
-            rec.pos[i].push(pos[i]);
-            z.extend_from_slice(self.nets[i].input_column(pos[i]));
+        for (i, &p0) in pos.iter().enumerate() {
+            rec.pos[i].push(p0);
+            z.extend_from_slice(self.nets[i].input_column(p0));
         }
         let mut sched = 0usize;
         let mut robots_buf = Vec::new();
