@@ -9,6 +9,10 @@ expected team rewards (100 on capture, -1 otherwise), so training converges to
 the weighted least-squares fit of Q_tot = mix(Q_i of the alive robots) to them.
 A profile is a fixed point if the fitted Q_i are greedy-consistent with it.
 mix: 'sum' (VDN with failures) or 'lse' with temperature tau (V2DN).
+The fit starts from Q = 0 (the log-sum-exp fit is not convex: it can have
+several local fits). "--" means neither pure profile is a fixed point (the
+greedy profile keeps switching; which one training ends in then depends on
+the function approximator and the seed).
 Pure Python, no dependencies:  python3 experiments/analysis/fig4_fixed_points.py
 """
 import itertools, math
@@ -24,7 +28,7 @@ def mix(qs, kind, tau):
     s = sum(e)
     return m + tau * math.log(s), [x / s for x in e]
 
-def fit(profile, rho, eps, kind, tau, iters=6000, lr=0.5):
+def fit(profile, rho, eps, kind, tau, iters=3000, lr=0.5):
     pa = lambda g, a: (1 - eps + eps / 3) if a == g else eps / 3
     cases = []  # (weight, alive robots, actions, expected reward)
     for alive in [(0,), (1,), (0, 1)]:
@@ -35,6 +39,8 @@ def fit(profile, rho, eps, kind, tau, iters=6000, lr=0.5):
                 w *= pa(profile[r], a)
             p_cap = sum(p for node, p in P_T.items() if node in acts)
             cases.append((w, alive, acts, 100 * p_cap - (1 - p_cap)))
+    mass = [[sum(w for w, al, ac, _ in cases for rr, aa in zip(al, ac) if rr == r and aa == a)
+             for a in ACTS] for r in range(2)]
     q = [[0.0] * 3 for _ in range(2)]
     for _ in range(iters):
         g = [[0.0] * 3 for _ in range(2)]
@@ -45,9 +51,8 @@ def fit(profile, rho, eps, kind, tau, iters=6000, lr=0.5):
                 g[r][ACTS.index(a)] += -2 * w * (y - v) * wi
         # per-entry step normalised by the entry's data weight (a diagonal Newton step)
         for r in range(2):
-            for j, a in enumerate(ACTS):
-                mass = sum(w for w, al, ac, _ in cases for rr, aa in zip(al, ac) if rr == r and aa == a)
-                q[r][j] -= lr * g[r][j] / (2 * mass)
+            for j in range(3):
+                q[r][j] -= lr * g[r][j] / (2 * mass[r][j])
     return q
 
 def consistent(profile, q):
