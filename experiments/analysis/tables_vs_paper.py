@@ -3,7 +3,8 @@
 
 python3 experiments/analysis/tables_vs_paper.py PAPER_CSV RESULTS_JSON [RESULTS_JSON ...]
 PAPER_CSV: the paper's Table II or III as CSV (graph,robots,rho_*,V2DN,VDN,...).
-For schedule runs, rho is read from the schedule's position in baselines.md's
+Several results files with the same cells (e.g. training seeds) are
+averaged: mean (min-max). For schedule runs, rho is read from the schedule's position in baselines.md's
 list (0.04, 0.06, 0.08)."""
 import csv, json, sys
 
@@ -25,13 +26,18 @@ for f in sys.argv[2:]:
             rho = c["rho_pre"]
         else:
             rho = c["rho_exec"]
-        ours[c["graph"].lower(), c["robots"], round(rho, 4), c["algorithm"]] = c
+        ours.setdefault((c["graph"].lower(), c["robots"], round(rho, 4), c["algorithm"]), []).append(c)
 print("| graph | N | rho | V2DN ours | V2DN paper | VDN ours | VDN paper |")
 print("|---|---|---|---|---|---|---|")
 for (g, n, rho), row in sorted(paper.items()):
     def cell(a):
-        c = ours.get((g, n, round(rho, 4), a))
-        return "" if c is None else f"{c['exact_resiliency_score']:.3f}"
+        cs = ours.get((g, n, round(rho, 4), a))
+        if not cs:
+            return ""
+        v = [c["exact_resiliency_score"] for c in cs]
+        if len(v) == 1:
+            return f"{v[0]:.3f}"
+        return f"{sum(v) / len(v):.3f} ({min(v):.2f}-{max(v):.2f})"
     v2, vd = cell("v2dn"), cell("vdn")
     if v2 or vd:
         print(f"| {g} | {n} | {rho:g} | {v2} | {row['V2DN']} | {vd} | {row['VDN']} |")
