@@ -48,6 +48,22 @@ fn fig4_crossover_at_quarter_is_exact() {
     }
 }
 
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(32))]
+    /// The same for random rho: the sign of disperse - conglomerate is the sign of 0.25 - rho.
+    #[test]
+    fn fig4_crossover_random_rho(rho in 0.0f64..0.999) {
+        let r = format!("failure.in_execution={rho}");
+        let disp = run_yaml(FIG4, &[&r]).cells[0].exact_capture_probability.unwrap();
+        let cong = run_yaml(FIG4, &[&r, "algorithm.fixed_paths.paths=[[D, A], [D, A]]"]).cells[0]
+            .exact_capture_probability
+            .unwrap();
+        let gap = disp - cong; // = (1 - rho)(1 - 0.8 (1 + rho)) = 0.8 (1 - rho)(0.25 - rho)
+        proptest::prop_assert!((gap - 0.8 * (1.0 - rho) * (0.25 - rho)).abs() < 1e-12);
+        proptest::prop_assert_eq!(gap > 0.0, rho < 0.25);
+    }
+}
+
 const SMALL: &str = r#"
 graph: {grid: {width: 3, height: 3}}
 robots: {count: 3, start: 1}
