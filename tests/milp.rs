@@ -158,3 +158,33 @@ mod with_solver {
         assert_eq!(a, c);
     }
 }
+
+/// Speed figures (run with `scripts/test --test milp -- --ignored --nocapture`).
+#[cfg(feature = "milp")]
+#[test]
+#[ignore]
+fn milp_decision_time() {
+    use rmures::algo::planner::belief;
+    for (graph, n) in [("museum", 3), ("museum", 5), ("office", 5)] {
+        let s = scenario(&format!(
+            "graph: {graph}\nrobots: {{count: {n}}}\nalgorithm: random_walk\n"
+        ));
+        // a mid-episode state: the belief after 20 steps with the team parked at the depot
+        let mut history = vec![s.starts.clone()];
+        for _ in 0..20 {
+            history.push(s.starts.clone());
+        }
+        for (what, b) in [
+            ("t = 0", belief::from_history(&s, &history[..1])),
+            ("t = 20", belief::from_history(&s, &history)),
+        ] {
+            let t = std::time::Instant::now();
+            let d = milp::solve(&s, &s.starts, &b, &MilpParams::default()).unwrap();
+            println!(
+                "{graph} N = {n} {what}: {:.3} s per decision (gap {:.4})",
+                t.elapsed().as_secs_f64(),
+                d.gap
+            );
+        }
+    }
+}

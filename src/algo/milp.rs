@@ -43,12 +43,19 @@ pub struct MilpParams {
     /// Discount `gamma` of future capture mass (default 0.98, the paper's).
     #[serde(default = "default_discount")]
     pub discount: f64,
-    /// Branch-and-bound node limit per solve (deterministic; default 5000).
+    /// Relative MIP gap at which a solve stops (deterministic; default 0.01).
+    #[serde(default = "default_gap")]
+    pub gap: f64,
+    /// Branch-and-bound node limit per solve (deterministic; default 500).
     #[serde(default = "default_nodes")]
     pub node_limit: u32,
-    /// Wall-clock limit per solve in seconds (a safety net; default 20).
+    /// Wall-clock limit per solve in seconds (a safety net; default 5).
     #[serde(default = "default_time")]
     pub time_limit: f64,
+}
+
+fn default_gap() -> f64 {
+    0.01
 }
 
 fn default_horizon() -> usize {
@@ -58,10 +65,10 @@ fn default_discount() -> f64 {
     0.98
 }
 fn default_nodes() -> u32 {
-    5000
+    500
 }
 fn default_time() -> f64 {
-    20.0
+    5.0
 }
 
 impl Default for MilpParams {
@@ -69,6 +76,7 @@ impl Default for MilpParams {
         MilpParams {
             horizon: default_horizon(),
             discount: default_discount(),
+            gap: default_gap(),
             node_limit: default_nodes(),
             time_limit: default_time(),
         }
@@ -100,6 +108,12 @@ impl Algorithm for MilpAlgorithm {
             return Err(format!(
                 "algorithm.milp.discount must be in (0, 1], got {}",
                 p.discount
+            ));
+        }
+        if p.gap.is_nan() || p.gap < 0.0 {
+            return Err(format!(
+                "algorithm.milp.gap must be non-negative, got {}",
+                p.gap
             ));
         }
         if p.time_limit.is_nan() || p.time_limit <= 0.0 {
@@ -274,6 +288,7 @@ pub fn solve(
     model.set_option("threads", 1);
     model.set_option("random_seed", 0);
     model.set_option("mip_max_nodes", p.node_limit as i32);
+    model.set_option("mip_rel_gap", p.gap);
     model.set_option("time_limit", p.time_limit);
     let solved = model.solve();
     let status = solved.status();

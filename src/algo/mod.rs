@@ -19,6 +19,7 @@ pub mod planner;
 pub mod planner_bench;
 mod random_walk;
 pub mod resilient_planner;
+pub mod vdn;
 
 pub use fhpe::{Fhpe, FhpeParams};
 pub use fixed_paths::{FixedPathsAlgorithm, FixedPathsParams};
@@ -26,6 +27,7 @@ pub use milp::{MilpAlgorithm, MilpParams};
 pub use optimal_paths::{OptimalPaths, OptimalPathsParams};
 pub use random_walk::{RandomWalkAlgorithm, RandomWalkParams};
 pub use resilient_planner::{ResilientPlanner, ResilientPlannerParams};
+pub use vdn::{LearnerAlgorithm, LearnerParams};
 
 use crate::config::tagged::{params_or_default, Tagged};
 use crate::graph::NodeId;
@@ -50,6 +52,10 @@ pub enum AlgorithmSpec {
     OptimalPaths(OptimalPathsParams),
     /// Fixed paths optimised against the exact failure-aware `E[T]`.
     ResilientPlanner(ResilientPlannerParams),
+    /// V2DN: value decomposition with log-sum-exp mixing (the paper's method).
+    V2dn(LearnerParams),
+    /// VDN: value decomposition with sum mixing.
+    Vdn(LearnerParams),
 }
 
 impl Tagged for AlgorithmSpec {
@@ -61,6 +67,8 @@ impl Tagged for AlgorithmSpec {
         "milp",
         "optimal_paths",
         "resilient_planner",
+        "v2dn",
+        "vdn",
     ];
     fn from_name(name: &str) -> Option<Self> {
         match name {
@@ -71,6 +79,8 @@ impl Tagged for AlgorithmSpec {
             "resilient_planner" => Some(AlgorithmSpec::ResilientPlanner(
                 ResilientPlannerParams::default(),
             )),
+            "v2dn" => Some(AlgorithmSpec::V2dn(LearnerParams::default())),
+            "vdn" => Some(AlgorithmSpec::Vdn(LearnerParams::default())),
             _ => None,
         }
     }
@@ -82,6 +92,8 @@ impl Tagged for AlgorithmSpec {
             "fhpe" => AlgorithmSpec::Fhpe(params_or_default(map)?),
             "optimal_paths" => AlgorithmSpec::OptimalPaths(params_or_default(map)?),
             "resilient_planner" => AlgorithmSpec::ResilientPlanner(params_or_default(map)?),
+            "v2dn" => AlgorithmSpec::V2dn(params_or_default(map)?),
+            "vdn" => AlgorithmSpec::Vdn(params_or_default(map)?),
             other => return Err(serde::de::Error::unknown_variant(other, Self::NAMES)),
         })
     }
@@ -98,6 +110,8 @@ impl Serialize for AlgorithmSpec {
             AlgorithmSpec::Fhpe(p) => single_entry(s, "fhpe", p),
             AlgorithmSpec::OptimalPaths(p) => single_entry(s, "optimal_paths", p),
             AlgorithmSpec::ResilientPlanner(p) => single_entry(s, "resilient_planner", p),
+            AlgorithmSpec::V2dn(p) => single_entry(s, "v2dn", p),
+            AlgorithmSpec::Vdn(p) => single_entry(s, "vdn", p),
         }
     }
 }
@@ -112,6 +126,14 @@ impl AlgorithmSpec {
             AlgorithmSpec::Fhpe(p) => Box::new(Fhpe(p.clone())),
             AlgorithmSpec::OptimalPaths(p) => Box::new(OptimalPaths(p.clone())),
             AlgorithmSpec::ResilientPlanner(p) => Box::new(ResilientPlanner(p.clone())),
+            AlgorithmSpec::V2dn(p) => Box::new(LearnerAlgorithm {
+                params: p.clone(),
+                v2dn: true,
+            }),
+            AlgorithmSpec::Vdn(p) => Box::new(LearnerAlgorithm {
+                params: p.clone(),
+                v2dn: false,
+            }),
         }
     }
     /// The algorithm's name as results.json writes it.

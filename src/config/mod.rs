@@ -148,13 +148,9 @@ pub fn load_text(
     let mut problems = Problems::default();
     for o in sets {
         if o.key == "sweep" || o.key.starts_with("sweep.") {
-            problems.push(Problem::new(
-                file,
-                format!(
-                    "--set {}: a sweep cannot be changed with --set; edit the file",
-                    o.text
-                ),
-            ));
+            if let Err(e) = overrides::set_sweep(&mut doc, &o.key, o.value.clone()) {
+                problems.push(Problem::new(file, format!("--set {}: {e}", o.text)));
+            }
             continue;
         }
         if let Err(e) = overrides::set_path(&mut doc, &o.key, o.value.clone()) {

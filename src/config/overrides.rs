@@ -100,6 +100,54 @@ pub fn set_path(doc: &mut Value, key: &str, value: Value) -> Result<(), String> 
     Ok(())
 }
 
+/// `--set sweep=...` (replace or, with `null` / `{}`, drop the whole sweep) and
+/// `--set sweep.KEY=[...]` (replace or add one key's list; the key keeps its dots).
+pub fn set_sweep(doc: &mut Value, key: &str, value: Value) -> Result<(), String> {
+    let Value::Mapping(top) = doc else {
+        return Err("the document is not a map".into());
+    };
+    let sweep_key = Value::String("sweep".into());
+    if key == "sweep" {
+        match value {
+            Value::Null => {
+                top.remove(&sweep_key);
+            }
+            Value::Mapping(m) if m.is_empty() => {
+                top.remove(&sweep_key);
+            }
+            v @ Value::Mapping(_) => {
+                top.insert(sweep_key, v);
+            }
+            other => {
+                return Err(format!(
+                    "a sweep is a map of dotted keys to lists, not `{}`",
+                    compact(&other)
+                ))
+            }
+        }
+        return Ok(());
+    }
+    let inner = &key["sweep.".len()..];
+    if !matches!(value, Value::Sequence(_)) {
+        return Err(format!(
+            "sweep `{inner}` takes a list of values, such as [3, 4]"
+        ));
+    }
+    let entry = top
+        .entry(sweep_key)
+        .or_insert_with(|| Value::Mapping(Mapping::new()));
+    if entry.is_null() {
+        *entry = Value::Mapping(Mapping::new());
+    }
+    match entry {
+        Value::Mapping(m) => {
+            m.insert(Value::String(inner.to_string()), value);
+            Ok(())
+        }
+        _ => Err("`sweep` is not a map".into()),
+    }
+}
+
 /// A value on one line (JSON-like), for messages and cell names.
 pub fn compact(v: &Value) -> String {
     serde_json::to_string(v).unwrap_or_else(|_| format!("{v:?}"))
@@ -167,6 +215,16 @@ mod tests {
         let mut d = doc("seed: 3\n");
         let e = set_path(&mut d, "seed.x", Value::from(1)).unwrap_err();
         assert!(e.contains("`seed` is the value `3`"), "{e}");
+    }
+
+    #[test]
+    fn sweep_overrides_replace_lists_and_drop_the_sweep() {
+        let mut d = doc("sweep: {robots.count: [3, 4, 5], seed: [1, 2]}\n");
+        set_sweep(&mut d, "sweep.robots.count", doc("[4]")).unwrap();
+        assert_eq!(d, doc("sweep: {robots.count: [4], seed: [1, 2]}\n"));
+        assert!(set_sweep(&mut d, "sweep.seed", Value::from(3)).is_err());
+        set_sweep(&mut d, "sweep", Value::Null).unwrap();
+        assert_eq!(d, doc("{}"));
     }
 
     #[test]
