@@ -27,7 +27,8 @@ const EXAMPLES: &str = "Examples:
   rmures validate experiments/quickstart.yaml
   rmures graph museum
   rmures graph office --dot > office.dot
-  rmures bench";
+  rmures eval runs/fig4_toy_learners/cell000-weights.json experiments/quickstart.yaml
+  rmures bench --what all";
 
 #[derive(Subcommand)]
 enum Command {
@@ -52,6 +53,29 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Evaluate trained v2dn/vdn weights (a run's `cellNNN-weights.json`) on another experiment.
+    ///
+    /// The experiment's algorithm is replaced by the weights' greedy paths, so
+    /// a policy trained under one failure model can be scored under another
+    /// (same graph and team size). Writes the same files as `run`.
+    Eval {
+        /// The weights file written by a v2dn or vdn cell.
+        policy: PathBuf,
+        /// The experiment YAML file to evaluate it on.
+        file: PathBuf,
+        /// Override any field, as for `run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<Override>,
+        /// Output directory [default: runs/<experiment name>-eval].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Worker threads [default: one per core].
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+        threads: Option<u16>,
+        /// Print no table.
+        #[arg(long, short)]
+        quiet: bool,
+    },
     /// Check an experiment file; print the resolved config and the number of cells.
     Validate {
         /// The experiment YAML file.
@@ -68,8 +92,15 @@ enum Command {
         #[arg(long)]
         dot: bool,
     },
-    /// Measure the engine's speed (Monte Carlo and exact evaluation on MUSEUM) and print figures.
+    /// Measure speed and print figures: the engine (Monte Carlo and exact
+    /// evaluation on MUSEUM), the planners, and learner training.
     Bench {
+        /// What to measure.
+        #[arg(long, value_enum, default_value_t = BenchWhat::Engine)]
+        what: BenchWhat,
+        /// Training epochs for `--what training` (30000 = paper scale).
+        #[arg(long, default_value_t = 30_000)]
+        epochs: u64,
         /// Monte Carlo episodes to time.
         #[arg(long, default_value_t = 400_000)]
         runs: u64,
@@ -77,6 +108,18 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum BenchWhat {
+    /// Monte Carlo throughput and exact-evaluation time.
+    Engine,
+    /// resilient_planner planning time and FHPE time per decision (5 robots).
+    Planners,
+    /// One v2dn training on MUSEUM, 5 robots.
+    Training,
+    /// Everything.
+    All,
 }
 
 struct Progress {
@@ -157,6 +200,33 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             }
             Ok(())
         }
+        Command::Eval {
+            policy,
+            file,
+            sets,
+            out,
+            threads,
+            quiet,
+        } => {
+            let text = std::fs::read_to_string(&policy)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", policy.display()))?;
+            let weights = rmures::algo::vdn::LearnerWeights::from_json(&text)
+                .map_err(|e| anyhow::anyhow!("{}: {e:#}", policy.display()))?;
+            let exp = config::load(&file, &sets)?;
+            let opts = RunOptions {
+                threads: threads.map(usize::from),
+                ..Default::default()
+            };
+            let output = runner::eval_weights(&exp, &weights, &opts, &())?;
+            let dir =
+                out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-eval", exp.name)));
+            rmures::report::write_run(&dir, &exp, &output)?;
+            if !quiet {
+                print!("{}", rmures::report::table(&output));
+                println!("wrote {}", dir.join("results.json").display());
+            }
+            Ok(())
+        }
         Command::Validate { file, sets } => {
             let exp = config::load(&file, &sets)?;
             print!("{}", rmures::report::resolved_yaml(&exp));
@@ -177,9 +247,23 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             }
             Ok(())
         }
-        Command::Bench { runs, threads } => {
-            let report = rmures::bench::run(runs, threads)?;
-            print!("{report}");
+        Command::Bench {
+            what,
+            epochs,
+            runs,
+            threads,
+        } => {
+            if matches!(what, BenchWhat::Engine | BenchWhat::All) {
+                print!("{}", rmures::bench::run(runs, threads)?);
+            }
+            if matches!(what, BenchWhat::Planners | BenchWhat::All) {
+                println!();
+                print!("{}", rmures::algo::planner_bench::report(5)?);
+            }
+            if matches!(what, BenchWhat::Training | BenchWhat::All) {
+                println!();
+                print!("{}", rmures::algo::vdn::bench_training(epochs)?);
+            }
             Ok(())
         }
     }

@@ -160,6 +160,56 @@ pub fn run(
     opts: &RunOptions,
     obs: &dyn RunObserver,
 ) -> anyhow::Result<RunOutput> {
+    run_cells(exp, opts, &|cell| run_cell(cell, opts, obs), obs)
+}
+
+/// Evaluates trained learner weights (`weights.json` of a v2dn/vdn cell) on
+/// every cell of `exp` in place of its algorithm: the weights' greedy paths
+/// under each cell's failure and target model (`rmures eval`).
+pub fn eval_weights(
+    exp: &Experiment,
+    weights: &crate::algo::vdn::LearnerWeights,
+    opts: &RunOptions,
+    obs: &dyn RunObserver,
+) -> anyhow::Result<RunOutput> {
+    let each = |cell: &Cell| {
+        let t0 = Instant::now();
+        let paths = crate::algo::vdn::greedy_paths_from_weights(weights, &cell.scenario)?;
+        let mut extras = serde_json::Map::new();
+        extras.insert(
+            "greedy_paths".into(),
+            crate::algo::paths_to_json(&cell.scenario, &paths),
+        );
+        extras.insert(
+            "policy".into(),
+            format!("trained {} weights", weights.algorithm).into(),
+        );
+        let prepared = crate::algo::Prepared {
+            policy: Policy::FixedPaths(paths),
+            extras,
+            artifacts: Vec::new(),
+        };
+        evaluate_cell(
+            cell,
+            &weights.algorithm,
+            prepared,
+            t0.elapsed().as_secs_f64(),
+            opts,
+            obs,
+        )
+    };
+    run_cells(exp, opts, &each, obs)
+}
+
+/// One cell's result, timing and files.
+pub type CellRun = (CellResult, CellTiming, Vec<Artifact>);
+
+fn run_cells(
+    exp: &Experiment,
+    opts: &RunOptions,
+    each: &(dyn Fn(&Cell) -> anyhow::Result<CellRun> + Sync),
+    obs: &dyn RunObserver,
+) -> anyhow::Result<RunOutput> {
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(t) = opts.threads {
         builder = builder.num_threads(t);
@@ -172,8 +222,8 @@ pub fn run(
             artifacts: Vec::new(),
         };
         for cell in &exp.cells {
-            let (r, t, a) = run_cell(cell, opts, obs)
-                .with_context(|| format!("cell {} ({})", cell.index, cell.label()))?;
+            let (r, t, a) =
+                each(cell).with_context(|| format!("cell {} ({})", cell.index, cell.label()))?;
             obs.cell_finished(cell, &r);
             out.cells.push(r);
             out.timings.push(t);
@@ -184,14 +234,9 @@ pub fn run(
 }
 
 /// Runs one cell (in the current rayon pool).
-pub fn run_cell(
-    cell: &Cell,
-    opts: &RunOptions,
-    obs: &dyn RunObserver,
-) -> anyhow::Result<(CellResult, CellTiming, Vec<Artifact>)> {
+pub fn run_cell(cell: &Cell, opts: &RunOptions, obs: &dyn RunObserver) -> anyhow::Result<CellRun> {
     let s = &cell.scenario;
     let raw = &cell.raw;
-    let runs = raw.evaluation.runs;
     let algo = raw.algorithm.build();
     let t0 = Instant::now();
     let prepared = algo.prepare(
@@ -202,7 +247,22 @@ pub fn run_cell(
         },
     )?;
     let prepare_seconds = t0.elapsed().as_secs_f64();
-    tracing::info!(cell = cell.index, assignment = %cell.label(), algorithm = algo.name(), prepare_seconds, "policy ready");
+    evaluate_cell(cell, algo.name(), prepared, prepare_seconds, opts, obs)
+}
+
+/// Evaluates a prepared policy on one cell (Monte Carlo, and exactly where possible).
+pub fn evaluate_cell(
+    cell: &Cell,
+    name: &str,
+    prepared: crate::algo::Prepared,
+    prepare_seconds: f64,
+    opts: &RunOptions,
+    obs: &dyn RunObserver,
+) -> anyhow::Result<CellRun> {
+    let s = &cell.scenario;
+    let raw = &cell.raw;
+    let runs = raw.evaluation.runs;
+    tracing::info!(cell = cell.index, assignment = %cell.label(), algorithm = name, prepare_seconds, "policy ready");
 
     obs.cell_started(cell, runs);
     let t1 = Instant::now();
@@ -225,10 +285,10 @@ pub fn run_cell(
         match attempt {
             Ok(e) => Some(e),
             Err(e) if raw.evaluation.exact.is_none() => {
-                exact_skipped = Some(format!("{}: {e}", algo.name()));
+                exact_skipped = Some(format!("{}: {e}", name));
                 None
             }
-            Err(e) => anyhow::bail!("evaluation.exact is true, but {}: {e}", algo.name()),
+            Err(e) => anyhow::bail!("evaluation.exact is true, but {}: {e}", name),
         }
     };
     let exact_seconds = t2.elapsed().as_secs_f64();
@@ -253,7 +313,7 @@ pub fn run_cell(
             .iter()
             .map(|(k, v)| (k.clone(), serde_json::to_value(v).unwrap_or_default()))
             .collect(),
-        algorithm: algo.name().to_string(),
+        algorithm: name.to_string(),
         graph: s.graph.name().to_string(),
         robots: s.num_robots(),
         rho_pre: mean(pre),

@@ -173,3 +173,57 @@ fn help_teaches_with_examples() {
         "{text}"
     );
 }
+
+#[test]
+fn eval_scores_trained_weights_under_another_failure_model() {
+    let d = scratch("eval");
+    let exp = "name: tr\ngraph: fig4_toy\nrobots: {count: 2}\ntarget: {motion: stationary, start: {weights: {A: 0.8, B: 0.2}}}\nfailure: {in_execution: 0.1}\nhorizon: 2\nalgorithm: {v2dn: {epochs: 300}}\nevaluation: {runs: 500}\n";
+    std::fs::write(d.join("e.yaml"), exp).unwrap();
+    let out = rmures()
+        .args(["run", "e.yaml", "--out", "o", "-q"])
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let trained: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("o/results.json")).unwrap()).unwrap();
+    let out = rmures()
+        .args([
+            "eval",
+            "o/cell000-weights.json",
+            "e.yaml",
+            "--set",
+            "failure.in_execution=0.4",
+            "--out",
+            "ev",
+            "-q",
+        ])
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let ev: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("ev/results.json")).unwrap()).unwrap();
+    // the same greedy paths, scored under the other failure model
+    assert_eq!(
+        ev["cells"][0]["greedy_paths"],
+        trained["cells"][0]["greedy_paths"]
+    );
+    assert_eq!(ev["cells"][0]["rho_exec"], 0.4);
+    assert!(!ev["cells"][0]["exact_capture_probability"].is_null());
+    let bad = rmures()
+        .args(["eval", "e.yaml", "e.yaml"])
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("not a learner weights file"));
+}
