@@ -4,9 +4,8 @@
 # uniform away from the depot's neighbourhood, random walk, t_max = 2n,
 # 1000 Monte Carlo runs plus the exact RS (fixed paths; FHPE by one rollout
 # per alive set). Run:
-#   cargo run --release -- run experiments/table2_planners.yaml --out results/table2_planners
-#   (one algorithm: a copy of this file without the `algorithm:` sweep key, and
-#   `algorithm: fhpe` or `algorithm: resilient_planner`; a sweep key cannot be --set)
+#   cargo run --release -- run experiments/table2_planners.yaml --out docs/results/planners/table2_planners
+#   (one algorithm: add --set sweep.algorithm=[fhpe] or --set sweep.algorithm=[resilient_planner])
 name: table2_planners
 seed: 1
 graph: museum

@@ -5,7 +5,7 @@
 # neighbourhood, random walk, t_max = 2n, 1000 runs. resilient_planner gives
 # fixed paths (exact RS); FHPE is closed-loop and reacts to frozen positions,
 # so it has Monte Carlo figures only. Run:
-#   cargo run --release -- run experiments/table3_planners.yaml --out results/table3_planners
+#   cargo run --release -- run experiments/table3_planners.yaml --out docs/results/planners/table3_planners
 # Reading 2 (the authors' code's failure schedules) is table3_planners_schedule.yaml.
 name: table3_planners
 seed: 1

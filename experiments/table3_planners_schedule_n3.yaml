@@ -5,7 +5,7 @@
 # uniform away from the depot's neighbourhood, random walk, t_max = 2n,
 # 1000 runs). resilient_planner: fixed paths, exact RS; FHPE: Monte Carlo.
 # Run:
-#   cargo run --release -- run experiments/table3_planners_schedule_n3.yaml --out results/table3_planners_schedule_n3
+#   cargo run --release -- run experiments/table3_planners_schedule_n3.yaml --out docs/results/planners/table3_planners_schedule_n3
 name: table3_planners_schedule_n3
 seed: 1
 graph: museum

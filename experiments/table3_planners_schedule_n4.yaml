@@ -5,7 +5,7 @@
 # uniform away from the depot's neighbourhood, random walk, t_max = 2n,
 # 1000 runs). resilient_planner: fixed paths, exact RS; FHPE: Monte Carlo.
 # Run:
-#   cargo run --release -- run experiments/table3_planners_schedule_n4.yaml --out results/table3_planners_schedule_n4
+#   cargo run --release -- run experiments/table3_planners_schedule_n4.yaml --out docs/results/planners/table3_planners_schedule_n4
 name: table3_planners_schedule_n4
 seed: 1
 graph: museum
