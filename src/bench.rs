@@ -68,16 +68,10 @@ pub fn museum_scenario(robots: usize, failure: FailureModel) -> anyhow::Result<S
     })
 }
 
-/// Runs the benchmarks and returns the report.
-pub fn run(runs: u64, threads: Option<usize>) -> anyhow::Result<String> {
-    let mut b = rayon::ThreadPoolBuilder::new();
-    if let Some(t) = threads {
-        b = b.num_threads(t);
-    }
-    let pool = b.build()?;
-    let mut out = String::new();
-    let n = 5;
-    let cases = [
+/// The failure models the benchmarks time: pre-deployment ρ = 0.2,
+/// in-execution ρ = 0.04, and in-execution 0.04 with stationary sensors.
+pub fn failure_cases(n: usize) -> Vec<(&'static str, FailureModel)> {
+    vec![
         (
             "pre-deployment rho = 0.2",
             FailureModel {
@@ -100,7 +94,19 @@ pub fn run(runs: u64, threads: Option<usize>) -> anyhow::Result<String> {
                 ..FailureModel::none(n)
             },
         ),
-    ];
+    ]
+}
+
+/// Runs the benchmarks and returns the report.
+pub fn run(runs: u64, threads: Option<usize>) -> anyhow::Result<String> {
+    let mut b = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = threads {
+        b = b.num_threads(t);
+    }
+    let pool = b.build()?;
+    let mut out = String::new();
+    let n = 5;
+    let cases = failure_cases(n);
     let _ = writeln!(out, "rmures bench: MUSEUM, {n} robots at depot 1, t_max = 140, random-walk target, fixed spread paths");
     let _ = writeln!(out, "threads: {}", pool.current_num_threads());
     for (name, failure) in cases {

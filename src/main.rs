@@ -40,18 +40,8 @@ enum Command {
     Run {
         /// The experiment YAML file.
         file: PathBuf,
-        /// Override any field: `--set robots.count=4`, `--set failure.in_execution=[0.1,0]`.
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        sets: Vec<Override>,
-        /// Output directory [default: runs/<experiment name>].
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// Worker threads [default: one per core]. Results do not depend on it.
-        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
-        threads: Option<u16>,
-        /// Print no table and no progress bar.
-        #[arg(long, short)]
-        quiet: bool,
+        #[command(flatten)]
+        args: RunArgs,
     },
     /// Evaluate trained v2dn/vdn weights (a run's `cellNNN-weights.json`) on another experiment.
     ///
@@ -63,18 +53,8 @@ enum Command {
         policy: PathBuf,
         /// The experiment YAML file to evaluate it on.
         file: PathBuf,
-        /// Override any field, as for `run`.
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        sets: Vec<Override>,
-        /// Output directory [default: runs/<experiment name>-eval].
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// Worker threads [default: one per core].
-        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
-        threads: Option<u16>,
-        /// Print no table.
-        #[arg(long, short)]
-        quiet: bool,
+        #[command(flatten)]
+        args: RunArgs,
     },
     /// Check an experiment file; print the resolved config and the number of cells.
     Validate {
@@ -108,6 +88,32 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+}
+
+/// Options shared by `run` and `eval`.
+#[derive(clap::Args)]
+struct RunArgs {
+    /// Override any field: `--set robots.count=4`, `--set failure.in_execution=[0.1,0]`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<Override>,
+    /// Output directory [default: runs/<experiment name>, or <name>-eval for eval].
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Worker threads [default: one per core]. Results do not depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    threads: Option<u16>,
+    /// Print no table and no progress bar.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+impl RunArgs {
+    fn options(&self) -> RunOptions {
+        RunOptions {
+            threads: self.threads.map(usize::from),
+            ..Default::default()
+        }
+    }
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -165,19 +171,32 @@ fn main() -> ExitCode {
     }
 }
 
+/// Writes a run's files (to `--out`, or `runs/<default_dir>`) and prints its table.
+fn write_and_print(
+    args: &RunArgs,
+    exp: &config::Experiment,
+    output: &runner::RunOutput,
+    default_dir: &str,
+) -> anyhow::Result<()> {
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("runs").join(default_dir));
+    rmures::report::write_run(&dir, exp, output)?;
+    if !args.quiet {
+        print!("{}", rmures::report::table(output));
+        println!("wrote {}", dir.join("results.json").display());
+    }
+    Ok(())
+}
+
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::Run {
-            file,
-            sets,
-            out,
-            threads,
-            quiet,
-        } => {
-            let exp = config::load(&file, &sets)?;
+        Command::Run { file, args } => {
+            let exp = config::load(&file, &args.sets)?;
             let total: u64 = exp.cells.iter().map(|c| c.raw.evaluation.runs).sum();
             let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
-            if quiet || !std::io::stderr().is_terminal() {
+            if args.quiet || !std::io::stderr().is_terminal() {
                 bar.set_draw_target(ProgressDrawTarget::hidden());
             }
             bar.set_style(
@@ -186,46 +205,18 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 )
                 .expect("valid template"),
             );
-            let opts = RunOptions {
-                threads: threads.map(usize::from),
-                ..Default::default()
-            };
-            let output = runner::run(&exp, &opts, &Progress { bar: bar.clone() })?;
+            let output = runner::run(&exp, &args.options(), &Progress { bar: bar.clone() })?;
             bar.finish_and_clear();
-            let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&exp.name));
-            rmures::report::write_run(&dir, &exp, &output)?;
-            if !quiet {
-                print!("{}", rmures::report::table(&output));
-                println!("wrote {}", dir.join("results.json").display());
-            }
-            Ok(())
+            write_and_print(&args, &exp, &output, &exp.name)
         }
-        Command::Eval {
-            policy,
-            file,
-            sets,
-            out,
-            threads,
-            quiet,
-        } => {
+        Command::Eval { policy, file, args } => {
             let text = std::fs::read_to_string(&policy)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", policy.display()))?;
             let weights = rmures::algo::vdn::LearnerWeights::from_json(&text)
                 .map_err(|e| anyhow::anyhow!("{}: {e:#}", policy.display()))?;
-            let exp = config::load(&file, &sets)?;
-            let opts = RunOptions {
-                threads: threads.map(usize::from),
-                ..Default::default()
-            };
-            let output = runner::eval_weights(&exp, &weights, &opts, &())?;
-            let dir =
-                out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-eval", exp.name)));
-            rmures::report::write_run(&dir, &exp, &output)?;
-            if !quiet {
-                print!("{}", rmures::report::table(&output));
-                println!("wrote {}", dir.join("results.json").display());
-            }
-            Ok(())
+            let exp = config::load(&file, &args.sets)?;
+            let output = runner::eval_weights(&exp, &weights, &args.options(), &())?;
+            write_and_print(&args, &exp, &output, &format!("{}-eval", exp.name))
         }
         Command::Validate { file, sets } => {
             let exp = config::load(&file, &sets)?;

@@ -9,7 +9,7 @@ use super::resilient_planner::{plan, ResilientPlannerParams};
 use crate::algo::ControllerFactory;
 use crate::bench::{museum_scenario, spread_paths};
 use crate::exact::{self, ExactLimits};
-use crate::model::{ExecFailures, FailureModel};
+use crate::model::FailureModel;
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -17,22 +17,8 @@ use std::time::Instant;
 pub fn report(robots: usize) -> anyhow::Result<String> {
     let n = robots;
     let mut out = String::new();
-    let cases = [
-        (
-            "pre-deployment rho = 0.2",
-            FailureModel {
-                predeployment: vec![0.2; n],
-                ..FailureModel::none(n)
-            },
-        ),
-        (
-            "in-execution rho = 0.04",
-            FailureModel {
-                in_execution: ExecFailures::PerStep(vec![0.04; n]),
-                ..FailureModel::none(n)
-            },
-        ),
-    ];
+    // the engine bench's first two cases: pre-deployment 0.2, in-execution 0.04
+    let cases = crate::bench::failure_cases(n).into_iter().take(2);
     let _ = writeln!(
         out,
         "planner bench: MUSEUM, {n} robots at depot 1, t_max = 140, random-walk target, one thread"
