@@ -93,6 +93,7 @@ mod with_solver {
             for h in 1..=3 {
                 let p = MilpParams {
                     horizon: h,
+                    gap: 1e-4,
                     ..MilpParams::default()
                 };
                 let d = milp::solve(&s, &s.starts, &b, &p).unwrap();
