@@ -1,4 +1,4 @@
-# Long run (150000 epochs, epsilon 0 only) of fig3_td_error.yaml, to see the converged errors.
+# Long run (150000 epochs, epsilon 0 only) of fig3.yaml, to see the converged errors.
 # Paper Fig. 3: mean squared TD error of V2DN vs VDN on the corridor toy.
 # Two robots at depot D, path D -> A -> G, target stationary at G, horizon 2.
 # "Each robot fails w.p. 0.3 on the way to A" is modelled as pre-deployment

@@ -2,7 +2,7 @@
 # in-execution failures (baselines.md divergence 7): at each listed step one
 # functioning robot, chosen uniformly, fails; N - 1 failures in all. The
 # schedules for N = 3 stand for rho = 0.04, 0.06, 0.08 (in that order).
-# Reading 1 (independent per-step failures) is table3_learners.yaml.
+# Reading 1 (independent per-step failures) is table3.yaml.
 #   cargo run --release -- run experiments/table3_learners_schedule_n3.yaml --out runs/table3_learners_schedule_n3
 name: table3_learners_schedule_n3
 seed: 1

@@ -24,7 +24,9 @@ pub const BUILTIN: &[(&str, &str)] = &[
 
 /// The names of the built-in graphs.
 pub fn builtin_names() -> Vec<&'static str> {
-    BUILTIN.iter().map(|(n, _)| *n).collect()
+    let mut v: Vec<&'static str> = BUILTIN.iter().map(|(n, _)| *n).collect();
+    v.push("grid10x10");
+    v
 }
 
 /// Where relative paths are looked up.
@@ -134,6 +136,10 @@ pub fn resolve(spec: &GraphSpec, ctx: &GraphContext) -> Result<Graph, Problem> {
         GraphSpec::Name(name) => {
             if let Some((n, text)) = BUILTIN.iter().find(|(n, _)| n == name) {
                 return parse_graph_yaml(&format!("<built-in graph {n}>"), text, n);
+            }
+            if name == "grid10x10" {
+                // the paper's scalability graph (Sec. V-D), the same as {grid: {width: 10, height: 10}}
+                return graph::grid(10, 10).map_err(|e| here(e.to_string()));
             }
             let looks_like_path = name.contains('/') || name.contains('.') || name.contains('\\');
             if !looks_like_path {

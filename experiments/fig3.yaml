@@ -7,7 +7,7 @@
 # VDN is the paper's VDN of Fig. 3: trained with failures (train_failures: true).
 # Both at paper settings (SGD lr 0.01, r_cap 100, 30000 epochs); epsilon swept
 # (0 = the deterministic corridor of the figure; 0.1 = the paper's exploration).
-#   cargo run --release -- run experiments/fig3_td_error.yaml --out runs/fig3_td_error
+#   cargo run --release -- run experiments/fig3.yaml --out runs/fig3_td_error
 # Figure: final_mean_squared_td_error (mean over the last 10% of epochs) in results.json.
 name: fig3_td_error
 seed: 1

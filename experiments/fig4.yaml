@@ -7,7 +7,7 @@
 # tau = 1 is the paper's V2DN. Training with rewards scaled by c is the same
 # as tau = 1/c (up to the learning rate), so tau also covers the authors'
 # small per-robot rewards (baselines.md divergence 4).
-#   cargo run --release -- run experiments/fig4_toy_learners.yaml --out runs/fig4_toy_learners
+#   cargo run --release -- run experiments/fig4.yaml --out runs/fig4_toy_learners
 # Count dispersing cells: greedy_paths[0][1] != greedy_paths[1][1] in results.json
 # (experiments/analysis/fig4_count.py prints the table).
 name: fig4_toy_learners

@@ -4,7 +4,7 @@
 # schedules (baselines.md divergence 7), is in table3_learners_schedule_n{3,4,5}.yaml.
 # No pre-deployment failure (choice, as the code). V2DN trains under the
 # cell's failure model; VDN trains without failures (paper main table).
-#   cargo run --release -- run experiments/table3_learners.yaml --out runs/table3_learners
+#   cargo run --release -- run experiments/table3.yaml --out runs/table3_learners
 name: table3_learners
 seed: 1
 graph: museum
