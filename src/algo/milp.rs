@@ -199,44 +199,31 @@ pub fn solve(
         }
         x.push(per_tau);
     }
-    for (si, &qs) in q.iter().enumerate() {
+    for per in &x {
         for tau in 1..h {
-            for &(v, c) in &x[si][tau + 1] {
+            for &(v, c) in &per[tau + 1] {
                 // x[tau+1][v] - sum_{u in N[v]} x[tau][u] <= 0
                 let mut row = vec![(c, 1.0)];
                 for &u in g.closed_neighbourhood(v) {
-                    if let Some(&(_, cu)) = x[si][tau].iter().find(|(w, _)| *w == u as NodeId) {
+                    if let Some(&(_, cu)) = per[tau].iter().find(|(w, _)| *w == u as NodeId) {
                         row.push((cu, -1.0));
                     }
                 }
                 pb.add_row(..=0.0, row);
             }
         }
-        let _ = qs;
     }
-    let motion_rows: Vec<Vec<(NodeId, f64)>> = (0..n)
-        .map(|u| {
-            let mut r = Vec::new();
-            let unit = vec![{
-                let mut e = vec![0.0; n];
-                e[u] = 1.0;
-                e
-            }];
-            let next = belief::predict(s, &unit[0]);
-            for (v, &w) in next.iter().enumerate() {
-                if w > 0.0 {
-                    r.push((v, w));
-                }
-            }
-            r
-        })
-        .collect();
-    // Gamma as incoming lists: into[v] = [(u, Gamma(u, v))]
+    // Gamma as incoming lists: into[v] = [(u, Gamma(u, v))], from the belief's motion model
     let mut into: Vec<Vec<(NodeId, f64)>> = vec![Vec::new(); n];
-    for (u, row) in motion_rows.iter().enumerate() {
-        for &(v, w) in row {
-            into[v].push((u, w));
+    let mut unit = vec![0.0; n];
+    for u in 0..n {
+        unit[u] = 1.0;
+        for (v, &w) in belief::predict(s, &unit).iter().enumerate() {
+            if w > 0.0 {
+                into[v].push((u, w));
+            }
         }
+        unit[u] = 0.0;
     }
     let mut prev_beta: Vec<Option<Col>> = vec![None; n];
     let mut prev_const: Vec<f64> = b.to_vec();
