@@ -7,6 +7,17 @@ fn rmures() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rmures"))
 }
 
+/// Runs `rmures ARGS` in `dir` and asserts that it succeeded.
+fn ok(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
+    let out = rmures().args(args).current_dir(dir).output().unwrap();
+    assert!(
+        out.status.success(),
+        "rmures {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("rmures-cli-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -20,16 +31,7 @@ const EXP: &str = "name: cli\ngraph: {nodes: [1, 2, 3], edges: [[1, 2], [2, 3]]}
 fn run_writes_results_csv_and_the_resolved_config() {
     let d = scratch("run");
     std::fs::write(d.join("e.yaml"), EXP).unwrap();
-    let out = rmures()
-        .args(["run", "e.yaml", "--out", "o", "--threads", "2"])
-        .current_dir(&d)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = ok(&d, &["run", "e.yaml", "--out", "o", "--threads", "2"]);
     let table = String::from_utf8(out.stdout).unwrap();
     assert!(
         table.contains("fixed_paths") && table.contains("RS exact"),
@@ -66,16 +68,7 @@ fn run_writes_results_csv_and_the_resolved_config() {
     );
     // the resolved config reruns to the same results.json, byte for byte
     let first = std::fs::read(d.join("o/results.json")).unwrap();
-    let again = rmures()
-        .args(["run", "o/config.yaml", "--out", "o2", "-q"])
-        .current_dir(&d)
-        .output()
-        .unwrap();
-    assert!(
-        again.status.success(),
-        "{}",
-        String::from_utf8_lossy(&again.stderr)
-    );
+    ok(&d, &["run", "o/config.yaml", "--out", "o2", "-q"]);
     assert_eq!(first, std::fs::read(d.join("o2/results.json")).unwrap());
     let one = rmures()
         .args(["run", "e.yaml", "--out", "o3", "-q", "--threads", "1"])
@@ -112,16 +105,7 @@ fn validate_prints_the_resolved_config_and_cell_count() {
             .replace("[0.1, 0.2]", "0.1"),
     )
     .unwrap();
-    let out = rmures()
-        .args(["validate", "e.yaml", "--set", "seed=4"])
-        .current_dir(&d)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = ok(&d, &["validate", "e.yaml", "--set", "seed=4"]);
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(
         text.contains("seed: 4") && text.contains("valid, 2 cells"),
@@ -179,20 +163,12 @@ fn eval_scores_trained_weights_under_another_failure_model() {
     let d = scratch("eval");
     let exp = "name: tr\ngraph: fig4_toy\nrobots: {count: 2}\ntarget: {motion: stationary, start: {weights: {A: 0.8, B: 0.2}}}\nfailure: {in_execution: 0.1}\nhorizon: 2\nalgorithm: {v2dn: {epochs: 300}}\nevaluation: {runs: 500}\n";
     std::fs::write(d.join("e.yaml"), exp).unwrap();
-    let out = rmures()
-        .args(["run", "e.yaml", "--out", "o", "-q"])
-        .current_dir(&d)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    ok(&d, &["run", "e.yaml", "--out", "o", "-q"]);
     let trained: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("o/results.json")).unwrap()).unwrap();
-    let out = rmures()
-        .args([
+    ok(
+        &d,
+        &[
             "eval",
             "o/cell000-weights.json",
             "e.yaml",
@@ -201,14 +177,7 @@ fn eval_scores_trained_weights_under_another_failure_model() {
             "--out",
             "ev",
             "-q",
-        ])
-        .current_dir(&d)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        ],
     );
     let ev: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("ev/results.json")).unwrap()).unwrap();
