@@ -6,8 +6,8 @@
 # Paper scale: 30000 epochs, SGD lr 0.01, epsilon 0.1, beta 0.9, hidden 64,
 # r_cap 100, step reward -1 (grad-norm clip 10: not in the paper, see docs/learners.md).
 #   cargo run --release -- run experiments/table2.yaml --out runs/table2_learners
-# Reduced scale: --set algorithm.v2dn.epochs=... does not apply to a swept
-# algorithm name; edit `epochs` below instead.
+# Reduced scale or one algorithm: replace the swept list, e.g.
+#   --set 'sweep.algorithm=[{v2dn: {epochs: 3000}}]'
 name: table2_learners
 seed: 1
 graph: museum
