@@ -23,8 +23,8 @@
 use crate::algo::{Controller, Policy};
 use crate::graph::{Graph, NodeId};
 use crate::model::target::sample_cdf;
-use crate::model::{CaptureRule, ExecFailures, Motion, Scenario};
-use crate::rng::{below, unit_f64, Bernoulli, Purpose, StreamFactory};
+use crate::model::{CaptureRule, FailureSampler, Motion, Scenario};
+use crate::rng::{below, unit_f64, Purpose, StreamFactory};
 use rand_chacha::ChaCha8Rng;
 
 /// The outcome of one episode.
@@ -154,11 +154,7 @@ pub struct Scratch {
 /// Runs episodes of one scenario.
 pub struct Simulator<'a> {
     s: &'a Scenario,
-    pre: Vec<Bernoulli>,
-    exec: Vec<Bernoulli>,
-    schedule: Vec<u32>,
-    any_exec: bool,
-    sensors: bool,
+    failures: FailureSampler,
     swap: bool,
     target: StreamFactory,
     failure: StreamFactory,
@@ -168,25 +164,9 @@ pub struct Simulator<'a> {
 impl<'a> Simulator<'a> {
     /// A simulator for `scenario` whose streams derive from `(seed, cell)`.
     pub fn new(s: &'a Scenario, seed: u64, cell: u64) -> Self {
-        let (exec, schedule) = match &s.failure.in_execution {
-            ExecFailures::PerStep(p) => {
-                (p.iter().map(|&p| Bernoulli::new(p)).collect(), Vec::new())
-            }
-            ExecFailures::Schedule(sch) => (vec![Bernoulli::new(0.0); s.num_robots()], sch.clone()),
-        };
-        let any_exec = exec.iter().any(|b: &Bernoulli| !b.is_never());
         Simulator {
             s,
-            pre: s
-                .failure
-                .predeployment
-                .iter()
-                .map(|&p| Bernoulli::new(p))
-                .collect(),
-            exec,
-            schedule,
-            any_exec,
-            sensors: s.failure.sensors(),
+            failures: FailureSampler::new(&s.failure),
             swap: s.capture == CaptureRule::NodeOrSwap,
             target: StreamFactory::new(seed, cell, Purpose::Target),
             failure: StreamFactory::new(seed, cell, Purpose::Failure),
@@ -225,7 +205,6 @@ impl<'a> Simulator<'a> {
     ) -> Result<EpisodeOutcome, IllegalMove> {
         let s = self.s;
         let g = &*s.graph;
-        let n_robots = s.num_robots();
         let k = s.target.count;
         let mut trng = self.target.get(ep);
         let mut frng = self.failure.get(ep);
@@ -240,19 +219,7 @@ impl<'a> Simulator<'a> {
         sc.prev.clear();
         sc.prev.extend_from_slice(&s.starts);
         sc.sensors.clear();
-        let mut alive: u64 = if n_robots == 64 {
-            u64::MAX
-        } else {
-            (1u64 << n_robots) - 1
-        };
-        for (i, b) in self.pre.iter().enumerate() {
-            if b.sample(&mut frng) {
-                alive &= !(1u64 << i);
-                if self.sensors {
-                    sc.sensors.push(s.starts[i]);
-                }
-            }
-        }
+        let mut alive = self.failures.deploy(&mut frng, &s.starts, &mut sc.sensors);
         let mut robot_steps = 0u32;
         // t = 0: only the node rule can apply
         self.capture(0, alive, false, sc);
@@ -269,35 +236,14 @@ impl<'a> Simulator<'a> {
                 break;
             }
             // 1. in-execution failures
-            if self.any_exec {
-                let mut m = alive;
-                while m != 0 {
-                    let i = m.trailing_zeros() as usize;
-                    m &= m - 1;
-                    if self.exec[i].sample(&mut frng) {
-                        alive &= !(1u64 << i);
-                        if self.sensors {
-                            sc.sensors.push(sc.pos[i]);
-                        }
-                    }
-                }
-            }
-            if next_sched < self.schedule.len() && self.schedule[next_sched] == t {
-                next_sched += 1;
-                let count = alive.count_ones() as usize;
-                if count > 0 {
-                    let pick = below(&mut frng, count);
-                    let mut m = alive;
-                    for _ in 0..pick {
-                        m &= m - 1;
-                    }
-                    let i = m.trailing_zeros() as usize;
-                    alive &= !(1u64 << i);
-                    if self.sensors {
-                        sc.sensors.push(sc.pos[i]);
-                    }
-                }
-            }
+            alive = self.failures.strike(
+                t,
+                &mut frng,
+                &mut next_sched,
+                alive,
+                &sc.pos,
+                &mut sc.sensors,
+            );
             // 2. the target(s) move
             sc.prev_targets.clear();
             sc.prev_targets.extend_from_slice(&sc.targets);

@@ -35,7 +35,7 @@
 use super::{pad_paths, paths_to_json, Algorithm, Artifact, Policy, PrepareContext, Prepared};
 use crate::graph::{Graph, NodeId};
 use crate::model::target::sample_cdf;
-use crate::model::{CaptureRule, ExecFailures, FailureModel, Motion, Scenario};
+use crate::model::{CaptureRule, ExecFailures, FailureModel, FailureSampler, Motion, Scenario};
 use crate::nn::{clip_grad_norm, Mixer, Mlp, Optimizer, OptimizerKind};
 use crate::rng::{below, stream, unit_f64, Bernoulli, Purpose};
 use anyhow::{bail, Context};
@@ -393,10 +393,7 @@ pub struct Trainer<'a> {
     /// One network per robot.
     pub nets: Vec<Mlp>,
     opts: Vec<Optimizer>,
-    pre_fail: Vec<Bernoulli>,
-    exec_fail: Vec<Bernoulli>,
-    schedule: Vec<u32>,
-    sensors_on: bool,
+    failures: FailureSampler,
     seed: u64,
     cell_key: u64,
     /// The last episode (kept for tests).
@@ -439,23 +436,12 @@ impl<'a> Trainer<'a> {
         } else {
             FailureModel::none(nr)
         };
-        let (exec_fail, schedule) = match &failure.in_execution {
-            ExecFailures::PerStep(q) => (q.iter().map(|&q| Bernoulli::new(q)).collect(), vec![]),
-            ExecFailures::Schedule(v) => (vec![Bernoulli::new(0.0); nr], v.clone()),
-        };
         let np = nets.first().map_or(0, Mlp::num_params);
         Trainer {
             s,
             p,
             mixer,
-            pre_fail: failure
-                .predeployment
-                .iter()
-                .map(|&q| Bernoulli::new(q))
-                .collect(),
-            exec_fail,
-            schedule,
-            sensors_on: failure.sensors(),
+            failures: FailureSampler::new(&failure),
             nets,
             opts,
             seed,
@@ -552,16 +538,8 @@ impl<'a> Trainer<'a> {
             .map(|_| sample_cdf(&s.target.start_cdf, unit_f64(rng)))
             .collect();
         let mut prev_targets = targets.clone();
-        let mut alive: u64 = if nr == 64 { u64::MAX } else { (1u64 << nr) - 1 };
         let mut sensors: Vec<NodeId> = Vec::new();
-        for (i, b) in self.pre_fail.iter().enumerate() {
-            if b.sample(rng) {
-                alive &= !(1u64 << i);
-                if self.sensors_on {
-                    sensors.push(s.starts[i]);
-                }
-            }
-        }
+        let mut alive = self.failures.deploy(rng, &s.starts, &mut sensors);
         let mut pos: Vec<NodeId> = s.starts.clone();
         let mut prev = pos.clone();
         // t = 0 capture (node rule only): nothing to learn from
@@ -585,30 +563,9 @@ impl<'a> Trainer<'a> {
                 break;
             }
             // 1. failures
-            for (i, b) in self.exec_fail.iter().enumerate() {
-                if alive >> i & 1 == 1 && !b.is_never() && b.sample(rng) {
-                    alive &= !(1u64 << i);
-                    if self.sensors_on {
-                        sensors.push(pos[i]);
-                    }
-                }
-            }
-            if sched < self.schedule.len() && self.schedule[sched] == t {
-                sched += 1;
-                let count = alive.count_ones() as usize;
-                if count > 0 {
-                    let pick = below(rng, count);
-                    let mut m = alive;
-                    for _ in 0..pick {
-                        m &= m - 1;
-                    }
-                    let i = m.trailing_zeros() as usize;
-                    alive &= !(1u64 << i);
-                    if self.sensors_on {
-                        sensors.push(pos[i]);
-                    }
-                }
-            }
+            alive = self
+                .failures
+                .strike(t, rng, &mut sched, alive, &pos, &mut sensors);
             if alive == 0 {
                 // the previous transition bootstraps from the empty team (0)
                 if let Some(v) = rec.next_max.last_mut() {

@@ -9,7 +9,7 @@ mod failure;
 pub(crate) mod target;
 
 pub use crate::config::schema::{CaptureRule, FailedRobots};
-pub use failure::{ExecFailures, FailureModel};
+pub use failure::{ExecFailures, FailureModel, FailureSampler};
 pub use target::{start_distribution, Motion, TargetModel};
 
 use crate::graph::{Graph, NodeId};
