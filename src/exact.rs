@@ -22,6 +22,7 @@
 use crate::algo::ControllerFactory;
 use crate::graph::NodeId;
 use crate::model::{CaptureRule, ExecFailures, Motion, Scenario};
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// Exact figures of a fixed-path policy.
@@ -383,10 +384,17 @@ pub fn rollout(
     alive: u64,
 ) -> Result<Vec<Vec<NodeId>>, ExactError> {
     let nr = s.num_robots();
-    let mut c = factory.start(crate::rng::stream(0, 0, crate::rng::Purpose::Policy, 0));
     let mut pos = s.starts.clone();
     let mut next = pos.clone();
     let mut paths: Vec<Vec<NodeId>> = pos.iter().map(|&p| vec![p]).collect();
+    if alive == 0 {
+        // nobody functions: the episode is over before any decision
+        for p in &mut paths {
+            p.resize(s.t_max as usize + 1, p[0]);
+        }
+        return Ok(paths);
+    }
+    let mut c = factory.start(crate::rng::stream(0, 0, crate::rng::Purpose::Policy, 0));
     for t in 1..=s.t_max {
         next.copy_from_slice(&pos);
         c.step(t, &pos, &mut next);
@@ -434,26 +442,33 @@ pub fn evaluate_controller(
         capture_by_step: vec![0.0; s.t_max as usize + 1],
         peak_states: 0,
     };
-    for alive in 0..(1u64 << nr) {
-        let p: f64 = (0..nr)
-            .map(|i| {
-                let q = s.failure.predeployment[i];
-                if alive >> i & 1 == 1 {
-                    1.0 - q
-                } else {
-                    q
-                }
-            })
-            .product();
-        if p == 0.0 {
-            continue;
-        }
-        let paths = rollout(s, factory, alive)?;
-        let mut sub = s.clone();
-        sub.failure.predeployment = (0..nr)
-            .map(|i| if alive >> i & 1 == 1 { 0.0 } else { 1.0 })
-            .collect();
-        let r = evaluate(&sub, &paths, limits)?;
+    // alive sets are rolled out in parallel (a planner's decisions dominate)
+    // and summed in their fixed order, so the sum is thread-count independent
+    let parts: Vec<Option<(f64, ExactResult)>> = (0..(1u64 << nr))
+        .into_par_iter()
+        .map(|alive| {
+            let p: f64 = (0..nr)
+                .map(|i| {
+                    let q = s.failure.predeployment[i];
+                    if alive >> i & 1 == 1 {
+                        1.0 - q
+                    } else {
+                        q
+                    }
+                })
+                .product();
+            if p == 0.0 {
+                return Ok(None);
+            }
+            let paths = rollout(s, factory, alive)?;
+            let mut sub = s.clone();
+            sub.failure.predeployment = (0..nr)
+                .map(|i| if alive >> i & 1 == 1 { 0.0 } else { 1.0 })
+                .collect();
+            Ok(Some((p, evaluate(&sub, &paths, limits)?)))
+        })
+        .collect::<Result<_, ExactError>>()?;
+    for (p, r) in parts.into_iter().flatten() {
         total.mean_capture_time += p * r.mean_capture_time;
         total.capture_probability += p * r.capture_probability;
         for (a, b) in total.capture_by_step.iter_mut().zip(&r.capture_by_step) {

@@ -118,6 +118,10 @@ pub struct CellTiming {
     pub exact_seconds: f64,
     /// Robot-steps simulated per second of Monte Carlo.
     pub robot_steps_per_second: f64,
+    /// A planner's own figures (solver calls, limits hit), counted since the
+    /// planner was built: cells that share one (a row of `rho` values) count on.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub planner: Option<serde_json::Value>,
 }
 
 /// Everything a run produced.
@@ -265,13 +269,9 @@ pub fn evaluate_cell(
     tracing::info!(cell = cell.index, assignment = %cell.label(), algorithm = name, prepare_seconds, "policy ready");
 
     obs.cell_started(cell, runs);
-    let t1 = Instant::now();
-    let totals = montecarlo::evaluate(s, &prepared.policy, raw.seed, cell.key, runs, &|n| {
-        obs.episodes_done(n)
-    })?;
-    let mc_seconds = t1.elapsed().as_secs_f64();
-    let mc = McStats::from_totals(&totals, s.t_max, s.target.count);
-
+    // exact first: a deterministic planner's alive-set rollouts run in
+    // parallel and fill its decision memo, which the Monte Carlo episodes
+    // (following the same few trajectories) then reuse
     let t2 = Instant::now();
     let mut exact_skipped = None;
     let exact: Option<ExactResult> = if raw.evaluation.exact == Some(false) {
@@ -292,6 +292,14 @@ pub fn evaluate_cell(
         }
     };
     let exact_seconds = t2.elapsed().as_secs_f64();
+
+    let t1 = Instant::now();
+    let totals = montecarlo::evaluate(s, &prepared.policy, raw.seed, cell.key, runs, &|n| {
+        obs.episodes_done(n)
+    })?;
+    let mc_seconds = t1.elapsed().as_secs_f64();
+    let mc = McStats::from_totals(&totals, s.t_max, s.target.count);
+
     tracing::info!(
         cell = cell.index,
         mc_seconds,
@@ -361,6 +369,10 @@ pub fn evaluate_cell(
             totals.robot_steps as f64 / mc_seconds
         } else {
             0.0
+        },
+        planner: match &prepared.policy {
+            Policy::Controller(f) => f.stats(),
+            Policy::FixedPaths(_) => None,
         },
     };
     Ok((result, timing, prepared.artifacts))

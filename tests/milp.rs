@@ -6,7 +6,7 @@ use rmures::config;
 
 #[cfg(feature = "milp")]
 use rmures::{
-    algo::milp::{self, MilpParams},
+    algo::milp::{MilpParams, MilpPlanner},
     graph::NodeId,
     model::Scenario,
 };
@@ -89,14 +89,15 @@ mod with_solver {
         for y in yamls {
             let s = scenario(y);
             let mut b = s.target.start.clone();
-            belief::condition(&mut b, &s.starts);
-            for h in 1..=3 {
+            belief::condition(&mut b, &s.starts, &s.target.start);
+            for (h, warm_start) in (1..=3).flat_map(|h| [(h, false), (h, true)]) {
                 let p = MilpParams {
                     horizon: h,
                     gap: 1e-4,
+                    warm_start,
                     ..MilpParams::default()
                 };
-                let d = milp::solve(&s, &s.starts, &b, &p).unwrap();
+                let d = MilpPlanner::new(&s, &p).solve(&s.starts, &b).unwrap();
                 let walks: Vec<Vec<Vec<NodeId>>> =
                     s.starts.iter().map(|&q| all_walks(&s, q, h)).collect();
                 let mut best = f64::INFINITY;
@@ -117,7 +118,7 @@ mod with_solver {
                 // and within HiGHS's default relative gap (1e-4) of it
                 assert!(
                     d.objective >= best - 1e-9 && d.objective <= best + 1e-4 * best.max(1.0),
-                    "h {h}: milp {} vs brute {best}\n{y}",
+                    "h {h} warm {warm_start}: milp {} vs brute {best}\n{y}",
                     d.objective
                 );
                 assert!(d.gap <= 1e-4 + 1e-12, "gap {}", d.gap); // HiGHS's default mip_rel_gap
@@ -152,20 +153,32 @@ mod with_solver {
     fn decisions_are_deterministic() {
         let s = scenario("graph: office\nrobots: {count: 3}\nalgorithm: random_walk\n");
         let mut b = s.target.start.clone();
-        belief::condition(&mut b, &s.starts);
+        belief::condition(&mut b, &s.starts, &s.target.start);
         let p = MilpParams::default();
-        let a = milp::solve(&s, &s.starts, &b, &p).unwrap();
-        let c = milp::solve(&s, &s.starts, &b, &p).unwrap();
+        let a = MilpPlanner::new(&s, &p).solve(&s.starts, &b).unwrap();
+        let c = MilpPlanner::new(&s, &p).solve(&s.starts, &b).unwrap();
         assert_eq!(a, c);
     }
 }
 
-/// Speed figures (run with `scripts/test --test milp -- --ignored --nocapture`).
+/// Speed figures (run with `scripts/test --test milp -- --ignored --nocapture`):
+/// time per decision and objective for a few solver settings.
 #[cfg(feature = "milp")]
 #[test]
 #[ignore]
 fn milp_decision_time() {
     use rmures::algo::planner::belief;
+    let settings: Vec<(bool, u32)> = std::env::var("MILP_SETTINGS")
+        .ok()
+        .map(|v| {
+            v.split(',')
+                .map(|x| {
+                    let (w, n) = x.split_once(':').expect("warm:nodes");
+                    (w == "warm", n.parse().expect("node limit"))
+                })
+                .collect()
+        })
+        .unwrap_or_else(|| vec![(false, 500), (true, 500), (true, 50), (true, 1)]);
     for (graph, n) in [("museum", 3), ("museum", 5), ("office", 5)] {
         let s = scenario(&format!(
             "graph: {graph}\nrobots: {{count: {n}}}\nalgorithm: random_walk\n"
@@ -179,13 +192,22 @@ fn milp_decision_time() {
             ("t = 0", belief::from_history(&s, &history[..1])),
             ("t = 20", belief::from_history(&s, &history)),
         ] {
-            let t = std::time::Instant::now();
-            let d = milp::solve(&s, &s.starts, &b, &MilpParams::default()).unwrap();
-            println!(
-                "{graph} N = {n} {what}: {:.3} s per decision (gap {:.4})",
-                t.elapsed().as_secs_f64(),
-                d.gap
-            );
+            for &(warm_start, node_limit) in &settings {
+                let p = MilpParams {
+                    warm_start,
+                    node_limit,
+                    ..MilpParams::default()
+                };
+                let planner = MilpPlanner::new(&s, &p);
+                let t = std::time::Instant::now();
+                let d = planner.solve(&s.starts, &b).unwrap();
+                println!(
+                    "{graph} N = {n} {what} warm {warm_start:5} nodes {node_limit:4}: {:.3} s per decision, objective {:.6} (gap {:.4})",
+                    t.elapsed().as_secs_f64(),
+                    d.objective,
+                    d.gap
+                );
+            }
         }
     }
 }

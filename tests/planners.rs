@@ -9,6 +9,7 @@ use rand_core::Rng;
 use rmures::algo::dense;
 use rmures::algo::fhpe::{FhpeParams, FhpePlanner};
 use rmures::algo::optimal_paths::{all_walks, optimum, plan_count};
+use rmures::algo::planner::Memoized;
 use rmures::algo::resilient_planner::{plan, ResilientPlannerParams};
 use rmures::algo::ControllerFactory;
 use rmures::exact::{self, ExactLimits};
@@ -279,7 +280,7 @@ fn line_scenario(target_at: usize, n: usize, t_max: u32) -> Scenario {
     }
 }
 
-fn rollout(s: &Scenario, f: &FhpePlanner) -> Vec<Vec<NodeId>> {
+fn rollout(s: &Scenario, f: &Memoized<FhpePlanner>) -> Vec<Vec<NodeId>> {
     let mut c = f.start(stream(0, 0, Purpose::Policy, 0));
     let mut pos = s.starts.clone();
     let mut next = pos.clone();
@@ -299,7 +300,7 @@ fn rollout(s: &Scenario, f: &FhpePlanner) -> Vec<Vec<NodeId>> {
 fn fhpe_goes_to_a_known_stationary_target() {
     // 4 hops away, within the horizon h = 5: straight there
     let s = line_scenario(4, 10, 12);
-    let f = FhpePlanner::new(&s, &FhpeParams::default());
+    let f = Memoized::new(FhpePlanner::new(&s, &FhpeParams::default()));
     let paths = rollout(&s, &f);
     assert_eq!(&paths[0][..5], &[0, 1, 2, 3, 4], "{paths:?}");
     let e = exact::evaluate(&s, &paths, &ExactLimits::default()).unwrap();
@@ -308,7 +309,7 @@ fn fhpe_goes_to_a_known_stationary_target() {
     // ties and the lexicographically smallest walk (stay at node 0) wins.
     // This is FHPE as specified (baselines.md section 7), a known weakness.
     let s = line_scenario(8, 10, 12);
-    let f = FhpePlanner::new(&s, &FhpeParams::default());
+    let f = Memoized::new(FhpePlanner::new(&s, &FhpeParams::default()));
     let paths = rollout(&s, &f);
     assert!(paths.iter().all(|p| p.iter().all(|&v| v == 0)), "{paths:?}");
 }
@@ -316,8 +317,8 @@ fn fhpe_goes_to_a_known_stationary_target() {
 #[test]
 fn fhpe_is_deterministic_and_legal_on_museum() {
     let s = load("graph: museum\nrobots: {count: 3}\ntarget: {motion: random_walk}\nhorizon: 30\nalgorithm: fhpe\n");
-    let f1 = FhpePlanner::new(&s, &FhpeParams::default());
-    let f2 = FhpePlanner::new(&s, &FhpeParams::default());
+    let f1 = Memoized::new(FhpePlanner::new(&s, &FhpeParams::default()));
+    let f2 = Memoized::new(FhpePlanner::new(&s, &FhpeParams::default()));
     let a = rollout(&s, &f1);
     let b = rollout(&s, &f2);
     let c = rollout(&s, &f1); // from the cache
@@ -333,13 +334,13 @@ fn fhpe_two_robots_split_two_rooms() {
     // fig4 toy without failures: target at A (0.8) or B (0.2); sequential
     // allocation sends robot 1 to A and robot 2 to B
     let s = fig4(0.0);
-    let f = FhpePlanner::new(
+    let f = Memoized::new(FhpePlanner::new(
         &s,
         &FhpeParams {
             horizon: 2,
             discount: 0.98,
         },
-    );
+    ));
     let paths = rollout(&s, &f);
     assert_eq!(s.graph.label(paths[0][1]).to_string(), "A");
     assert_eq!(s.graph.label(paths[1][1]).to_string(), "B");
@@ -351,4 +352,60 @@ fn planner_speed() {
     for n in [3, 5] {
         println!("{}", rmures::algo::planner_bench::report(n).unwrap());
     }
+}
+
+/// `adaptive_planner` under pre-deployment failures (where it is evaluated
+/// exactly): never worse than the fixed plan it starts from, strictly better
+/// on some instances, and identical to it when no robot can fail.
+#[test]
+fn adaptive_planner_improves_on_its_fixed_plan() {
+    use rmures::algo::{AdaptivePlannerAlgorithm, Algorithm, Policy, PrepareContext};
+    let ctx = PrepareContext {
+        seed: 0,
+        cell_key: 0,
+    };
+    let params = ResilientPlannerParams::default();
+    let (mut checked, mut better, mut below_best_fixed) = (0, 0, 0);
+    for seed in 2000..2080 {
+        let mut s = random_instance(seed);
+        s.failure.in_execution = ExecFailures::PerStep(vec![0.0; s.num_robots()]);
+        s.failure.failed_robots = FailedRobots::Withdraw;
+        let no_failure = seed % 8 == 0;
+        if no_failure {
+            s.failure.predeployment.iter_mut().for_each(|p| *p = 0.0);
+        }
+        s.t_max += 2; // room to re-plan after the first move
+        let (fixed, _) = plan(&s, &params);
+        let e_fixed = exact::evaluate(&s, &fixed, &ExactLimits::default())
+            .unwrap()
+            .mean_capture_time;
+        let prepared = AdaptivePlannerAlgorithm(params.clone())
+            .prepare(&s, &ctx)
+            .unwrap();
+        let Policy::Controller(f) = &prepared.policy else {
+            panic!("adaptive_planner is a controller")
+        };
+        let e = exact::evaluate_controller(&s, f.as_ref(), &ExactLimits::default())
+            .unwrap()
+            .mean_capture_time;
+        if no_failure {
+            assert!((e - e_fixed).abs() < 1e-12, "seed {seed}: {e} vs {e_fixed}");
+        }
+        assert!(
+            e <= e_fixed + 1e-9,
+            "seed {seed}: adaptive {e} > fixed {e_fixed}"
+        );
+        better += usize::from(e < e_fixed - 1e-9);
+        if plan_count(&s) <= 30_000.0 {
+            let (_, e_opt, _) = optimum(&s).unwrap();
+            below_best_fixed += usize::from(e < e_opt - 1e-9);
+        }
+        checked += 1;
+    }
+    println!("adaptive_planner: better than its fixed plan on {better} of {checked} instances, better than the best fixed plan on {below_best_fixed}");
+    assert!(better >= 10, "only {better} improvements");
+    assert!(
+        below_best_fixed >= 5,
+        "only {below_best_fixed} below the fixed optimum"
+    );
 }

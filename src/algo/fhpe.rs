@@ -1,10 +1,10 @@
 //! `fhpe`: finite-horizon path enumeration with sequential allocation
 //! (Hollinger et al. 2009), as specified in baselines.md section 7.
 //!
-//! The controller keeps the belief `b_t(v) = P(target at v | no capture so
-//! far)`, starting from the scenario's start distribution (zeroed on the
-//! robots' start nodes, the capture check at `t = 0`) and propagated with the
-//! scenario's target motion (`random_walk`, `stationary`, `matrix`; for
+//! The planner uses the belief `b_t(v) = P(target at v | no capture so far)`
+//! of [`belief`]: the scenario's start distribution (zeroed on the robots'
+//! start nodes, the capture check at `t = 0`) propagated with the scenario's
+//! target motion (`random_walk`, `stationary`, `matrix`; for
 //! `reactive_adversarial`, which depends on the robots, a random-walk belief).
 //! At each step, robots `k = 1..N` in index order each enumerate every walk
 //! `v_1..v_h` (`v_tau` in the closed neighbourhood of `v_{tau-1}`) from their
@@ -15,24 +15,21 @@
 //! and every robot executes its first move.
 //!
 //! Failures are ignored in planning: a failed robot's frozen node is planned
-//! for and treated as searched in the belief. If the belief's mass vanishes
-//! (possible only when a failed robot "searches" the target's node), it is
-//! reset to the prior, zeroed on the occupied nodes (uniform over the free
-//! nodes if that is empty too).
+//! for and treated as searched in the belief (see [`belief::condition`] for
+//! the case where that empties it).
 //!
-//! The controller is a function of the position history only, so it is
-//! deterministic; decisions are memoised in a trie over position histories
-//! shared by all episodes of a cell (identical histories are planned once).
+//! The planner is a function of the position history only, so it is
+//! deterministic; its decisions are memoised by [`Memoized`] and shared by
+//! every cell that differs only in its failure model.
 
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
-use super::{Algorithm, Controller, ControllerFactory, Policy, PrepareContext, Prepared};
+use super::planner::{self, belief, HistoryPlanner, Memoized};
+use super::{Algorithm, Policy, PrepareContext, Prepared};
 use crate::graph::{Graph, NodeId};
 use crate::model::{Motion, Scenario};
-use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 /// `fhpe: {horizon: 5, discount: 0.98}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -74,7 +71,10 @@ impl Algorithm for Fhpe {
     }
     fn prepare(&self, s: &Scenario, _ctx: &PrepareContext) -> anyhow::Result<Prepared> {
         self.check(s).map_err(anyhow::Error::msg)?;
-        let planner = FhpePlanner::new(s, &self.0);
+        // failures are ignored, so cells differing only in them share decisions
+        let key = planner::failure_blind_key("fhpe", s, &self.0);
+        let planner: Arc<Memoized<FhpePlanner>> =
+            planner::shared(key, || FhpePlanner::new(s, &self.0));
         let mut extras = serde_json::Map::new();
         extras.insert(
             "belief_motion".into(),
@@ -95,20 +95,13 @@ impl Algorithm for Fhpe {
     }
 }
 
-#[derive(Default)]
-struct Trie {
-    map: HashMap<(u32, Vec<NodeId>), (u32, Vec<NodeId>)>,
-    next_id: u32,
-}
-
-/// The FHPE team planner (a [`ControllerFactory`]).
+/// The FHPE team planner (a [`HistoryPlanner`]).
 pub struct FhpePlanner {
+    s: Scenario,
     graph: Arc<Graph>,
-    prior: Vec<f64>,
     h: usize,
     discounts: Vec<f64>,
     sorted_nb: Vec<Vec<NodeId>>,
-    cache: Mutex<Trie>,
     // the belief motion's successor table (CSR), in `for_each_successor` order
     succ_start: Vec<usize>,
     succ: Vec<(u32, f64)>,
@@ -142,15 +135,11 @@ impl FhpePlanner {
         FhpePlanner {
             succ_start,
             succ,
-            prior: s.target.start.clone(),
+            s: s.clone(),
             h: p.horizon,
             discounts: (0..=p.horizon).map(|k| p.discount.powi(k as i32)).collect(),
             sorted_nb,
             graph: g,
-            cache: Mutex::new(Trie {
-                map: HashMap::new(),
-                next_id: 1,
-            }),
         }
     }
 
@@ -165,35 +154,16 @@ impl FhpePlanner {
         }
     }
 
-    /// Observes "no capture" with the robots at `positions` and renormalises.
-    fn condition(&self, b: &mut [f64], positions: &[NodeId]) {
-        for &p in positions {
-            b[p] = 0.0;
-        }
-        let total: f64 = b.iter().sum();
-        if total > 0.0 {
-            b.iter_mut().for_each(|x| *x /= total);
-            return;
-        }
-        b.copy_from_slice(&self.prior);
-        for &p in positions {
-            b[p] = 0.0;
-        }
-        let mut total: f64 = b.iter().sum();
-        if total <= 0.0 {
-            b.iter_mut().for_each(|x| *x = 1.0);
-            for &p in positions {
-                b[p] = 0.0;
-            }
-            total = b.iter().sum();
-        }
-        if total > 0.0 {
-            b.iter_mut().for_each(|x| *x /= total);
+    /// One sequential-allocation decision: every robot's next node.
+    pub fn decide(&self, belief: &[f64], positions: &[NodeId], next: &mut [NodeId]) {
+        for (k, walk) in self.walks(belief, positions).iter().enumerate() {
+            next[k] = walk[1];
         }
     }
 
-    /// One sequential-allocation decision: every robot's next node.
-    pub fn decide(&self, belief: &[f64], positions: &[NodeId], next: &mut [NodeId]) {
+    /// The sequential-allocation plan itself: every robot's walk
+    /// `v_0 = positions[k], v_1, .., v_h` (the MILP's warm start).
+    pub fn walks(&self, belief: &[f64], positions: &[NodeId]) -> Vec<Vec<NodeId>> {
         let n = self.graph.num_nodes();
         let h = self.h;
         let nr = positions.len();
@@ -207,13 +177,13 @@ impl FhpePlanner {
             best_j: f64::NEG_INFINITY,
         };
         ws.m[0].copy_from_slice(belief);
+        let mut walks = Vec::with_capacity(nr);
         for k in 0..nr {
             ws.walk[0] = positions[k];
             ws.best.clear();
             ws.best_j = f64::NEG_INFINITY;
             self.dfs(1, 0.0, &occ, &occ_list, &mut ws);
             let best = ws.best.clone();
-            next[k] = best[1];
             for tau in 1..=h {
                 let v = best[tau];
                 if !occ[tau][v] {
@@ -221,7 +191,9 @@ impl FhpePlanner {
                     occ_list[tau].push(v);
                 }
             }
+            walks.push(best);
         }
+        walks
     }
 
     fn dfs(&self, tau: usize, j: f64, occ: &[Vec<bool>], occ_list: &[Vec<NodeId>], ws: &mut Work) {
@@ -267,58 +239,12 @@ struct Work {
     best_j: f64,
 }
 
-struct FhpeEpisode<'a> {
-    p: &'a FhpePlanner,
-    belief: Vec<f64>,
-    scratch: Vec<f64>,
-    node: u32,
-}
-
-impl ControllerFactory for FhpePlanner {
-    fn start(&self, _rng: ChaCha8Rng) -> Box<dyn Controller + '_> {
-        Box::new(FhpeEpisode {
-            p: self,
-            belief: self.prior.clone(),
-            scratch: vec![0.0; self.prior.len()],
-            node: 0,
-        })
-    }
-    fn is_deterministic(&self) -> bool {
-        true
-    }
-}
-
-impl Controller for FhpeEpisode<'_> {
-    fn step(&mut self, t: u32, positions: &[NodeId], next: &mut [NodeId]) {
-        if t > 1 {
-            self.p.propagate(&self.belief, &mut self.scratch);
-            std::mem::swap(&mut self.belief, &mut self.scratch);
-        }
-        self.p.condition(&mut self.belief, positions);
-        let key = (self.node, positions.to_vec());
-        let hit = self
-            .p
-            .cache
-            .lock()
-            .expect("fhpe cache")
-            .map
-            .get(&key)
-            .cloned();
-        let (child, decision) = match hit {
-            Some(x) => x,
-            None => {
-                let mut d = positions.to_vec();
-                self.p.decide(&self.belief, positions, &mut d);
-                let mut c = self.p.cache.lock().expect("fhpe cache");
-                let id = c.next_id;
-                let entry = c.map.entry(key).or_insert((id, d)).clone();
-                if entry.0 == id {
-                    c.next_id += 1;
-                }
-                entry
-            }
-        };
-        self.node = child;
-        next.copy_from_slice(&decision);
+impl HistoryPlanner for FhpePlanner {
+    fn plan(&self, history: &[Vec<NodeId>]) -> Vec<NodeId> {
+        let b = belief::from_history(&self.s, history);
+        let positions = history.last().expect("a history has the current positions");
+        let mut next = positions.clone();
+        self.decide(&b, positions, &mut next);
+        next
     }
 }

@@ -15,7 +15,9 @@
 //!
 //! the tractable form of the paper's model (`psi` relaxed, the move
 //! variables `y` folded into `x`; at an optimum `beta = alpha (1 - psi)`), and
-//! executes the first move. The paper's row uses `M = 1`; here `M[tau][v]`
+//! executes the first move (or, with `replan_every: theta`, the plan's next
+//! `theta` moves before solving again: Asfora's `theta`, where `theta = h` is
+//! the cheap variant). The paper's row uses `M = 1`; here `M[tau][v]`
 //! is the belief propagated `tau` steps with no capture, a valid upper bound
 //! on `alpha[tau][v]`: the integer optimum is the same, but the LP
 //! relaxation no longer zeroes a node's mass with a robot fraction of 1/n,
@@ -23,15 +25,23 @@
 //! failed robot's frozen node is planned for and searched in the belief.
 //! Solves are single-threaded with a fixed seed and a node limit (a
 //! deterministic bound); the time limit is only a safety net, and hitting it
-//! is logged, because a time-limited incumbent depends on the machine.
+//! is logged and counted (timings.json), because a time-limited incumbent
+//! depends on the machine. Each solve's incumbent is seeded with FHPE's
+//! sequential-allocation plan from the same belief (`warm_start`), so a
+//! stopped solve still returns a plan at least that good under the MILP's
+//! objective. Decisions ignore failures, so cells differing only in their
+//! failure model share one memo ([`planner::shared`]).
 //! The solver is behind the cargo feature `milp` (HiGHS builds from C++ with
 //! cmake); without it the algorithm is known but refuses to run.
 
-use super::planner::{belief, HistoryPlanner, Memoized};
+use super::fhpe::{FhpeParams, FhpePlanner};
+use super::planner::{self, belief, history_key, HistoryKey, HistoryPlanner, OnceMap};
 use super::{Algorithm, Policy, PrepareContext, Prepared};
 use crate::graph::NodeId;
 use crate::model::Scenario;
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
 
 /// `milp: {...}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -52,6 +62,24 @@ pub struct MilpParams {
     /// Wall-clock limit per solve in seconds (a safety net; default 5).
     #[serde(default = "default_time")]
     pub time_limit: f64,
+    /// Seed each solve's incumbent with FHPE's sequential-allocation plan
+    /// from the same belief (default true): the model and its optimum are
+    /// unchanged, but the node limit then stops at a plan at least as good.
+    #[serde(default = "default_warm_start")]
+    pub warm_start: bool,
+    /// Replan every `theta` steps (Asfora's `theta`; default 1, replanning
+    /// every step), executing the plan's next `theta` moves in between;
+    /// `theta = horizon` is the cheap variant.
+    #[serde(default = "default_replan_every")]
+    pub replan_every: usize,
+}
+
+fn default_replan_every() -> usize {
+    1
+}
+
+fn default_warm_start() -> bool {
+    true
 }
 
 fn default_gap() -> f64 {
@@ -79,6 +107,8 @@ impl Default for MilpParams {
             gap: default_gap(),
             node_limit: default_nodes(),
             time_limit: default_time(),
+            warm_start: default_warm_start(),
+            replan_every: default_replan_every(),
         }
     }
 }
@@ -116,6 +146,12 @@ impl Algorithm for MilpAlgorithm {
                 p.gap
             ));
         }
+        if !(1..=p.horizon).contains(&p.replan_every) {
+            return Err(format!(
+                "algorithm.milp.replan_every must be in 1..=horizon ({}), got {}",
+                p.horizon, p.replan_every
+            ));
+        }
         if p.time_limit.is_nan() || p.time_limit <= 0.0 {
             return Err("algorithm.milp.time_limit must be positive".into());
         }
@@ -125,11 +161,13 @@ impl Algorithm for MilpAlgorithm {
         self.check(s).map_err(anyhow::Error::msg)?;
         let mut extras = serde_json::Map::new();
         extras.insert("milp_horizon".into(), self.0.horizon.into());
+        extras.insert("milp_replan_every".into(), self.0.replan_every.into());
+        // the decisions ignore failures: cells differing only in their
+        // failure model share them
+        let key = planner::failure_blind_key("milp", s, &self.0);
+        let planner = planner::shared(key, || MilpPlanner::new(s, &self.0));
         Ok(Prepared {
-            policy: Policy::Controller(Box::new(Memoized::new(MilpPlanner {
-                s: s.clone(),
-                params: self.0.clone(),
-            }))),
+            policy: Policy::Controller(Box::new(planner)),
             extras,
             artifacts: Vec::new(),
         })
@@ -142,6 +180,71 @@ pub struct MilpPlanner {
     pub s: Scenario,
     /// Parameters.
     pub params: MilpParams,
+    /// FHPE with the same horizon and discount, for the warm starts.
+    warm: Option<FhpePlanner>,
+    /// Every solve's plan, by the history it was made from.
+    plans: OnceMap<HistoryKey, Arc<Vec<Vec<NodeId>>>>,
+    stats: SolveStats,
+}
+
+#[derive(Default)]
+struct SolveStats {
+    solves: AtomicU64,
+    time_limit_hits: AtomicU64,
+    failures: AtomicU64,
+    /// The largest gap, as f64 bits (gaps are non-negative, so bit order is value order).
+    max_gap_bits: AtomicU64,
+}
+
+impl MilpPlanner {
+    /// The planner for `s`.
+    pub fn new(s: &Scenario, p: &MilpParams) -> Self {
+        let fhpe = FhpeParams {
+            horizon: p.horizon,
+            discount: p.discount,
+        };
+        MilpPlanner {
+            s: s.clone(),
+            params: p.clone(),
+            warm: p.warm_start.then(|| FhpePlanner::new(s, &fhpe)),
+            plans: OnceMap::new(),
+            stats: SolveStats::default(),
+        }
+    }
+
+    /// The plan made at the end of `history` (solved once per history).
+    fn plan_from(&self, history: &[Vec<NodeId>]) -> Arc<Vec<Vec<NodeId>>> {
+        let (plan, _) = self.plans.get_or_compute(history_key(history), || {
+            let b = belief::from_history(&self.s, history);
+            let q = history.last().expect("a history has the current positions");
+            let st = &self.stats;
+            st.solves.fetch_add(1, Ordering::Relaxed);
+            Arc::new(match self.solve(q, &b) {
+                Ok(d) => {
+                    if d.hit_time_limit {
+                        st.time_limit_hits.fetch_add(1, Ordering::Relaxed);
+                    }
+                    st.max_gap_bits
+                        .fetch_max(d.gap.max(0.0).to_bits(), Ordering::Relaxed);
+                    d.walks
+                }
+                Err(e) => {
+                    tracing::warn!("milp: {e}; robots stay");
+                    st.failures.fetch_add(1, Ordering::Relaxed);
+                    q.iter()
+                        .map(|&v| vec![v; self.params.horizon + 1])
+                        .collect()
+                }
+            })
+        });
+        plan
+    }
+
+    /// One decision from nodes `q` and belief `b`.
+    pub fn solve(&self, q: &[NodeId], b: &[f64]) -> Result<MilpDecision, String> {
+        let warm = self.warm.as_ref().map(|f| f.walks(b, q));
+        solve(&self.s, q, b, &self.params, warm.as_deref())
+    }
 }
 
 /// One solve's outcome.
@@ -153,19 +256,36 @@ pub struct MilpDecision {
     pub gap: f64,
     /// The discounted uncaught mass of the plan (the objective).
     pub objective: f64,
+    /// Every robot's planned walk `q, v_1, .., v_h`.
+    pub walks: Vec<Vec<NodeId>>,
+    /// Did the solve stop at its time limit (so its plan depends on the machine)?
+    pub hit_time_limit: bool,
 }
 
 impl HistoryPlanner for MilpPlanner {
     fn plan(&self, history: &[Vec<NodeId>]) -> Vec<NodeId> {
-        let b = belief::from_history(&self.s, history);
-        let q = history.last().expect("a history has the current positions");
-        match solve(&self.s, q, &b, &self.params) {
-            Ok(d) => d.next,
-            Err(e) => {
-                tracing::warn!("milp: {e}; robots stay this step");
-                q.clone()
-            }
-        }
+        // the last replanning time t0 (a multiple of theta) and the move due now
+        let t = history.len() - 1;
+        let k = t % self.params.replan_every;
+        let plan = self.plan_from(&history[..=t - k]);
+        let q = &history[t];
+        q.iter()
+            .zip(plan.iter())
+            .map(|(&v, walk)| match walk.get(k + 1) {
+                // a robot that failed since the plan was made is not where it was meant to be
+                Some(&w) if walk[k] == v && self.s.graph.is_move(v, w) => w,
+                _ => v,
+            })
+            .collect()
+    }
+    fn stats(&self) -> Option<serde_json::Value> {
+        let st = &self.stats;
+        Some(serde_json::json!({
+            "milp_solves": st.solves.load(Ordering::Relaxed),
+            "milp_time_limit_hits": st.time_limit_hits.load(Ordering::Relaxed),
+            "milp_failed_solves": st.failures.load(Ordering::Relaxed),
+            "milp_max_gap": f64::from_bits(st.max_gap_bits.load(Ordering::Relaxed)),
+        }))
     }
 }
 
@@ -176,20 +296,27 @@ pub fn solve(
     q: &[NodeId],
     b: &[f64],
     p: &MilpParams,
+    warm: Option<&[Vec<NodeId>]>,
 ) -> Result<MilpDecision, String> {
     use highs::{Col, HighsModelStatus, RowProblem, Sense};
     let g = &*s.graph;
     let n = g.num_nodes();
     let h = p.horizon;
     let mut pb = RowProblem::new();
+    // the warm start's value of every column, in creation order
+    let mut init: Vec<f64> = Vec::new();
+    let at = |r: usize, tau: usize| warm.map(|w| w[r][tau]);
     // x[s][tau]: (node, column) for nodes within tau hops; tau = 0 is fixed
     let mut x: Vec<Vec<Vec<(NodeId, Col)>>> = Vec::with_capacity(q.len());
-    for &qs in q {
+    for (r, &qs) in q.iter().enumerate() {
         let mut per_tau = vec![Vec::new()];
         for tau in 1..=h {
             let cols: Vec<(NodeId, Col)> = (0..n)
                 .filter(|&v| g.distance(qs, v) as usize <= tau)
-                .map(|v| (v, pb.add_integer_column(0.0, 0.0..=1.0)))
+                .map(|v| {
+                    init.push(f64::from(at(r, tau) == Some(v)));
+                    (v, pb.add_integer_column(0.0, 0.0..=1.0))
+                })
                 .collect();
             pb.add_row(
                 1.0..=1.0,
@@ -230,9 +357,24 @@ pub fn solve(
     let mut gamma_tau = 1.0;
     // upper bounds on alpha: the belief propagated with no capture at all
     let mut alpha_max = b.to_vec();
+    // the warm plan's uncaught mass (beta at tau - 1)
+    let mut warm_beta = b.to_vec();
     for tau in 1..=h {
         gamma_tau *= p.discount;
         alpha_max = belief::predict(s, &alpha_max);
+        let mut occupied = vec![false; n];
+        for r in 0..q.len() {
+            if let Some(v) = at(r, tau) {
+                occupied[v] = true;
+            }
+        }
+        warm_beta = belief::predict(s, &warm_beta);
+        for v in 0..n {
+            if occupied[v] {
+                warm_beta[v] = (warm_beta[v] - alpha_max[v]).max(0.0);
+            }
+        }
+        init.extend_from_slice(&warm_beta);
         let beta: Vec<Col> = (0..n).map(|_| pb.add_column(gamma_tau, 0.0..)).collect();
         for v in 0..n {
             // psi[tau][v] <= sum_s x[s][tau][v]
@@ -243,6 +385,7 @@ pub fn solve(
             let psi = if xs.is_empty() {
                 None
             } else {
+                init.push(f64::from(occupied[v]));
                 let psi = pb.add_column(0.0, 0.0..=1.0);
                 let mut row = vec![(psi, 1.0)];
                 row.extend(xs.iter().map(|&c| (c, -1.0)));
@@ -272,11 +415,34 @@ pub fn solve(
     }
     let mut model = pb.optimise(Sense::Minimise);
     model.make_quiet();
+    if std::env::var_os("RMURES_HIGHS_LOG").is_some() {
+        model.set_option("output_flag", true);
+        model.set_option("log_to_console", true);
+    }
+    if let Ok(opts) = std::env::var("RMURES_HIGHS_OPTS") {
+        for kv in opts.split(',').filter(|x| !x.is_empty()) {
+            let (k, v) = kv.split_once('=').unwrap_or((kv, ""));
+            if let Ok(x) = v.parse::<i32>() {
+                model.set_option(k, x);
+            } else if let Ok(x) = v.parse::<f64>() {
+                model.set_option(k, x);
+            } else if let Ok(x) = v.parse::<bool>() {
+                model.set_option(k, x);
+            } else {
+                model.set_option(k, v);
+            }
+        }
+    }
     model.set_option("threads", 1);
     model.set_option("random_seed", 0);
     model.set_option("mip_max_nodes", p.node_limit as i32);
     model.set_option("mip_rel_gap", p.gap);
     model.set_option("time_limit", p.time_limit);
+    if warm.is_some() {
+        model
+            .try_set_solution(Some(&init), None, None, None)
+            .map_err(|e| format!("HiGHS refused the warm start: {e:?}"))?;
+    }
     let solved = model.solve();
     let status = solved.status();
     match status {
@@ -298,23 +464,33 @@ pub fn solve(
     if cols.is_empty() {
         return Err("HiGHS found no feasible plan".into());
     }
-    let next = x
+    let walks: Vec<Vec<NodeId>> = x
         .iter()
         .zip(q)
         .map(|(per, &qs)| {
-            per[1]
-                .iter()
-                .find(|&&(_, c)| cols[c.index()] > 0.5)
-                .map(|&(v, _)| v)
-                .unwrap_or(qs)
+            let mut walk = vec![qs];
+            for cols_tau in &per[1..] {
+                let prev = *walk.last().expect("non-empty");
+                let v = cols_tau
+                    .iter()
+                    .find(|&&(_, c)| cols[c.index()] > 0.5)
+                    .map(|&(v, _)| v)
+                    .filter(|&v| g.is_move(prev, v))
+                    .unwrap_or(prev);
+                walk.push(v);
+            }
+            walk
         })
         .collect();
+    let next = walks.iter().map(|w| w[1]).collect();
     let gap = solved.mip_gap();
     tracing::debug!(gap, objective = solved.objective_value(), "milp solve");
     Ok(MilpDecision {
         next,
         gap: if gap.is_finite() { gap } else { 0.0 },
         objective: solved.objective_value(),
+        walks,
+        hit_time_limit: status == HighsModelStatus::ReachedTimeLimit,
     })
 }
 
@@ -325,6 +501,7 @@ pub fn solve(
     _q: &[NodeId],
     _b: &[f64],
     _p: &MilpParams,
+    _warm: Option<&[Vec<NodeId>]>,
 ) -> Result<MilpDecision, String> {
     Err("rmures was built without the `milp` feature".into())
 }

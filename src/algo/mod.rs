@@ -10,6 +10,7 @@
 //! simulator steps. New algorithms add a file here and a variant of
 //! [`AlgorithmSpec`], and never touch the engine.
 
+pub mod adaptive_planner;
 pub mod dense;
 pub mod fhpe;
 mod fixed_paths;
@@ -21,6 +22,7 @@ mod random_walk;
 pub mod resilient_planner;
 pub mod vdn;
 
+pub use adaptive_planner::AdaptivePlannerAlgorithm;
 pub use fhpe::{Fhpe, FhpeParams};
 pub use fixed_paths::{FixedPathsAlgorithm, FixedPathsParams};
 pub use milp::{MilpAlgorithm, MilpParams};
@@ -52,6 +54,8 @@ pub enum AlgorithmSpec {
     OptimalPaths(OptimalPathsParams),
     /// Fixed paths optimised against the exact failure-aware `E[T]`.
     ResilientPlanner(ResilientPlannerParams),
+    /// `resilient_planner`'s paths, re-planned for the survivors when a failure is seen.
+    AdaptivePlanner(ResilientPlannerParams),
     /// V2DN: value decomposition with log-sum-exp mixing (the paper's method).
     V2dn(LearnerParams),
     /// VDN: value decomposition with sum mixing.
@@ -67,6 +71,7 @@ impl Tagged for AlgorithmSpec {
         "milp",
         "optimal_paths",
         "resilient_planner",
+        "adaptive_planner",
         "v2dn",
         "vdn",
     ];
@@ -77,6 +82,9 @@ impl Tagged for AlgorithmSpec {
             "fhpe" => Some(AlgorithmSpec::Fhpe(FhpeParams::default())),
             "optimal_paths" => Some(AlgorithmSpec::OptimalPaths(OptimalPathsParams::default())),
             "resilient_planner" => Some(AlgorithmSpec::ResilientPlanner(
+                ResilientPlannerParams::default(),
+            )),
+            "adaptive_planner" => Some(AlgorithmSpec::AdaptivePlanner(
                 ResilientPlannerParams::default(),
             )),
             "v2dn" => Some(AlgorithmSpec::V2dn(LearnerParams::default())),
@@ -92,6 +100,7 @@ impl Tagged for AlgorithmSpec {
             "fhpe" => AlgorithmSpec::Fhpe(params_or_default(map)?),
             "optimal_paths" => AlgorithmSpec::OptimalPaths(params_or_default(map)?),
             "resilient_planner" => AlgorithmSpec::ResilientPlanner(params_or_default(map)?),
+            "adaptive_planner" => AlgorithmSpec::AdaptivePlanner(params_or_default(map)?),
             "v2dn" => AlgorithmSpec::V2dn(params_or_default(map)?),
             "vdn" => AlgorithmSpec::Vdn(params_or_default(map)?),
             other => return Err(serde::de::Error::unknown_variant(other, Self::NAMES)),
@@ -110,6 +119,7 @@ impl Serialize for AlgorithmSpec {
             AlgorithmSpec::Fhpe(p) => single_entry(s, "fhpe", p),
             AlgorithmSpec::OptimalPaths(p) => single_entry(s, "optimal_paths", p),
             AlgorithmSpec::ResilientPlanner(p) => single_entry(s, "resilient_planner", p),
+            AlgorithmSpec::AdaptivePlanner(p) => single_entry(s, "adaptive_planner", p),
             AlgorithmSpec::V2dn(p) => single_entry(s, "v2dn", p),
             AlgorithmSpec::Vdn(p) => single_entry(s, "vdn", p),
         }
@@ -126,6 +136,7 @@ impl AlgorithmSpec {
             AlgorithmSpec::Fhpe(p) => Box::new(Fhpe(p.clone())),
             AlgorithmSpec::OptimalPaths(p) => Box::new(OptimalPaths(p.clone())),
             AlgorithmSpec::ResilientPlanner(p) => Box::new(ResilientPlanner(p.clone())),
+            AlgorithmSpec::AdaptivePlanner(p) => Box::new(AdaptivePlannerAlgorithm(p.clone())),
             AlgorithmSpec::V2dn(p) => Box::new(LearnerAlgorithm {
                 params: p.clone(),
                 v2dn: true,
@@ -211,6 +222,23 @@ pub trait ControllerFactory: Send + Sync {
     /// see [`crate::exact::evaluate_controller`]).
     fn is_deterministic(&self) -> bool {
         false
+    }
+    /// Figures about the work done so far (e.g. solver calls), for
+    /// timings.json; `None` if there is nothing to say.
+    fn stats(&self) -> Option<serde_json::Value> {
+        None
+    }
+}
+
+impl<T: ControllerFactory + ?Sized> ControllerFactory for std::sync::Arc<T> {
+    fn start(&self, rng: ChaCha8Rng) -> Box<dyn Controller + '_> {
+        (**self).start(rng)
+    }
+    fn is_deterministic(&self) -> bool {
+        (**self).is_deterministic()
+    }
+    fn stats(&self) -> Option<serde_json::Value> {
+        (**self).stats()
     }
 }
 

@@ -15,24 +15,85 @@ use crate::graph::NodeId;
 use crate::model::Scenario;
 use crate::rng::mix;
 use rand_chacha::ChaCha8Rng;
+use std::any::Any;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// A planner whose decision depends only on the team's position history.
 pub trait HistoryPlanner: Send + Sync {
     /// The desired nodes of every robot at step `t = history.len()`, where
     /// `history[k]` holds every robot's node at time `k` (failed robots frozen).
     fn plan(&self, history: &[Vec<NodeId>]) -> Vec<NodeId>;
+    /// Figures about the work done so far (solver calls, limits hit), for
+    /// timings.json; `None` if there is nothing to say.
+    fn stats(&self) -> Option<serde_json::Value> {
+        None
+    }
 }
 
-/// Decisions by (step, 128-bit history hash).
-type DecisionCache = Mutex<HashMap<(u32, u64, u64), Arc<[NodeId]>>>;
+/// A cache of pure values computed once per key: a second caller of a key
+/// being computed waits for it instead of computing it again, so the number
+/// of computations does not depend on how threads interleave.
+pub struct OnceMap<K, V> {
+    map: Mutex<HashMap<K, Arc<OnceLock<V>>>>,
+}
+
+impl<K: std::hash::Hash + Eq, V: Clone> OnceMap<K, V> {
+    /// An empty map.
+    pub fn new() -> Self {
+        OnceMap {
+            map: Mutex::new(HashMap::new()),
+        }
+    }
+    /// The value of `key`, computed by `make` if nobody has; the flag says
+    /// whether this call computed it.
+    pub fn get_or_compute(&self, key: K, make: impl FnOnce() -> V) -> (V, bool) {
+        let slot = self
+            .map
+            .lock()
+            .expect("planner cache")
+            .entry(key)
+            .or_default()
+            .clone();
+        let mut computed = false;
+        let v = slot.get_or_init(|| {
+            computed = true;
+            make()
+        });
+        (v.clone(), computed)
+    }
+}
+
+impl<K: std::hash::Hash + Eq, V: Clone> Default for OnceMap<K, V> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// A 128-bit hash of a position history (what [`Memoized`] keys decisions on).
+pub type HistoryKey = (u64, u64);
+
+const KEY_SEED: HistoryKey = (0x243F_6A88_85A3_08D3, 0x1319_8A2E_0370_7344);
+
+fn absorb(h: HistoryKey, positions: &[NodeId]) -> HistoryKey {
+    let (mut a, mut b) = h;
+    for &p in positions {
+        a = mix(a ^ p as u64);
+        b = mix(b.wrapping_add(0x632B_E59B_D9B4_E019) ^ (p as u64).rotate_left(17));
+    }
+    (mix(a ^ 0xFF), mix(b ^ 0xFE))
+}
+
+/// The key of a whole history (the same as [`Memoized`]'s incremental one).
+pub fn history_key(history: &[Vec<NodeId>]) -> HistoryKey {
+    history.iter().fold(KEY_SEED, |h, p| absorb(h, p))
+}
 
 /// A [`HistoryPlanner`] with a shared cache of its decisions.
 pub struct Memoized<P> {
     planner: P,
-    cache: DecisionCache,
+    cache: OnceMap<(u32, u64, u64), Arc<[NodeId]>>,
     plans: AtomicU64,
     hits: AtomicU64,
 }
@@ -42,7 +103,7 @@ impl<P: HistoryPlanner> Memoized<P> {
     pub fn new(planner: P) -> Self {
         Memoized {
             planner,
-            cache: Mutex::new(HashMap::new()),
+            cache: OnceMap::new(),
             plans: AtomicU64::new(0),
             hits: AtomicU64::new(0),
         }
@@ -60,19 +121,52 @@ impl<P: HistoryPlanner> Memoized<P> {
     }
 }
 
+/// Planners shared by every cell of a process that needs the same one.
+static SHARED: OnceLock<Mutex<HashMap<String, Arc<dyn Any + Send + Sync>>>> = OnceLock::new();
+
+/// The memoised planner registered under `key`, made by `make` on first use.
+///
+/// A planner that ignores failures makes the same decisions for every
+/// failure model, so cells that differ only in `rho` (a Table II row) can
+/// share its decisions: `key` must capture everything else the planner
+/// depends on. Sharing saves time only; every cached value is what the
+/// planner would compute anyway.
+pub fn shared<P: HistoryPlanner + 'static>(
+    key: String,
+    make: impl FnOnce() -> P,
+) -> Arc<Memoized<P>> {
+    let mut reg = SHARED
+        .get_or_init(Default::default)
+        .lock()
+        .expect("planner registry");
+    if let Some(m) = reg
+        .get(&key)
+        .and_then(|a| a.clone().downcast::<Memoized<P>>().ok())
+    {
+        return m;
+    }
+    let m = Arc::new(Memoized::new(make()));
+    reg.insert(key, m.clone());
+    m
+}
+
+/// The [`shared`] key of a failure-ignoring planner: everything of the
+/// scenario it depends on (graph, target model, starts) and its parameters.
+pub fn failure_blind_key(name: &str, s: &Scenario, params: &impl std::fmt::Debug) -> String {
+    format!(
+        "{name}|{}|{:?}|{:?}|{:?}|{:?}|{params:?}",
+        s.graph.name(),
+        s.graph.edges(),
+        s.target.motion,
+        s.target.start,
+        s.starts
+    )
+}
+
 struct MemoController<'a, P> {
     memo: &'a Memoized<P>,
     history: Vec<Vec<NodeId>>,
-    h: (u64, u64),
-}
-
-fn absorb(h: (u64, u64), positions: &[NodeId]) -> (u64, u64) {
-    let (mut a, mut b) = h;
-    for &p in positions {
-        a = mix(a ^ p as u64);
-        b = mix(b.wrapping_add(0x632B_E59B_D9B4_E019) ^ (p as u64).rotate_left(17));
-    }
-    (mix(a ^ 0xFF), mix(b ^ 0xFE))
+    h: HistoryKey,
 }
 
 impl<P: HistoryPlanner> Controller for MemoController<'_, P> {
@@ -80,29 +174,12 @@ impl<P: HistoryPlanner> Controller for MemoController<'_, P> {
         self.history.push(positions.to_vec());
         self.h = absorb(self.h, positions);
         let key = (t, self.h.0, self.h.1);
-        let cached = self
-            .memo
+        let memo = self.memo;
+        let (decision, computed) = memo
             .cache
-            .lock()
-            .expect("planner cache")
-            .get(&key)
-            .cloned();
-        let decision = match cached {
-            Some(d) => {
-                self.memo.hits.fetch_add(1, Ordering::Relaxed);
-                d
-            }
-            None => {
-                let d: Arc<[NodeId]> = self.memo.planner.plan(&self.history).into();
-                self.memo.plans.fetch_add(1, Ordering::Relaxed);
-                self.memo
-                    .cache
-                    .lock()
-                    .expect("planner cache")
-                    .insert(key, d.clone());
-                d
-            }
-        };
+            .get_or_compute(key, || memo.planner.plan(&self.history).into());
+        let counter = if computed { &memo.plans } else { &memo.hits };
+        counter.fetch_add(1, Ordering::Relaxed);
         next.copy_from_slice(&decision);
     }
 }
@@ -112,11 +189,21 @@ impl<P: HistoryPlanner> ControllerFactory for Memoized<P> {
         Box::new(MemoController {
             memo: self,
             history: Vec::new(),
-            h: (0x243F_6A88_85A3_08D3, 0x1319_8A2E_0370_7344),
+            h: KEY_SEED,
         })
     }
     fn is_deterministic(&self) -> bool {
         true
+    }
+    fn stats(&self) -> Option<serde_json::Value> {
+        let (plans, hits) = self.counts();
+        let mut m = serde_json::Map::new();
+        m.insert("decisions_planned".into(), plans.into());
+        m.insert("decisions_reused".into(), hits.into());
+        if let Some(serde_json::Value::Object(inner)) = self.planner.stats() {
+            m.extend(inner);
+        }
+        Some(m.into())
     }
 }
 
@@ -126,8 +213,24 @@ pub mod belief {
     use super::*;
     use crate::model::Motion;
 
-    /// Zeroes `occupied` and rescales to sum 1 (all zeros if nothing is left).
-    pub fn condition(b: &mut [f64], occupied: &[NodeId]) {
+    /// Zeroes `occupied` and rescales to sum 1. If no mass is left (possible
+    /// only when a failed robot "searches" the target's node), the belief
+    /// restarts from `prior` zeroed on `occupied` (uniform over the free
+    /// nodes if that is empty too).
+    pub fn condition(b: &mut [f64], occupied: &[NodeId], prior: &[f64]) {
+        if zero_and_normalise(b, occupied) {
+            return;
+        }
+        b.copy_from_slice(prior);
+        if zero_and_normalise(b, occupied) {
+            return;
+        }
+        b.iter_mut().for_each(|x| *x = 1.0);
+        zero_and_normalise(b, occupied);
+    }
+
+    /// Zeroes `occupied` and rescales to sum 1; false if nothing is left.
+    fn zero_and_normalise(b: &mut [f64], occupied: &[NodeId]) -> bool {
         for &v in occupied {
             b[v] = 0.0;
         }
@@ -135,6 +238,7 @@ pub mod belief {
         if sum > 0.0 {
             b.iter_mut().for_each(|x| *x /= sum);
         }
+        sum > 0.0
     }
 
     /// One step of the target's motion model (a reactive target is
@@ -162,7 +266,7 @@ pub mod belief {
             if t > 0 {
                 b = predict(s, &b);
             }
-            condition(&mut b, pos);
+            condition(&mut b, pos, &s.target.start);
         }
         b
     }

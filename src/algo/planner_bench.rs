@@ -55,7 +55,7 @@ pub fn report(robots: usize) -> anyhow::Result<String> {
         );
     }
     let s = museum_scenario(n, FailureModel::none(n))?;
-    let f = FhpePlanner::new(&s, &FhpeParams::default());
+    let f = super::planner::Memoized::new(FhpePlanner::new(&s, &FhpeParams::default()));
     let mut c = f.start(crate::rng::stream(0, 0, crate::rng::Purpose::Policy, 0));
     let mut pos = s.starts.clone();
     let mut next = pos.clone();
