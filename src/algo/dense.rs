@@ -263,33 +263,11 @@ impl<'a> Dense<'a> {
                 }
                 continue;
             }
-            self.robots.clear();
-            for r in 0..self.nr {
-                if a >> r & 1 == 1 {
-                    self.robots.push(prev[r]);
-                }
-            }
+            self.load_robots(a, prev);
             for u in 0..n {
                 let mu = srow[u];
-                if mu == 0.0 {
-                    continue;
-                }
-                if self.reactive {
-                    Motion::adversarial_choices(self.g, u, &self.robots, &mut self.choices);
-                    let p = 1.0 / self.choices.len() as f64;
-                    for &v in &self.choices {
-                        if !(self.swap && swapped(a, self.nr, prev, pos, u, v)) {
-                            drow[v] += mu * p;
-                        }
-                    }
-                } else {
-                    let swap = self.swap;
-                    let nr = self.nr;
-                    self.s.target.motion.for_each_successor(self.g, u, |v, p| {
-                        if !(swap && swapped(a, nr, prev, pos, u, v)) {
-                            drow[v] += mu * p;
-                        }
-                    });
+                if mu != 0.0 {
+                    self.for_each_uncaught_move(a, u, prev, pos, |v, p| drow[v] += mu * p);
                 }
             }
         }
@@ -428,6 +406,47 @@ impl<'a> Dense<'a> {
         }
     }
 
+    /// Puts alive set `a`'s robots, at their nodes `prev`, in `self.robots`
+    /// (what the reactive rule flees).
+    fn load_robots(&mut self, a: usize, prev: &[NodeId]) {
+        self.robots.clear();
+        for r in 0..self.nr {
+            if a >> r & 1 == 1 {
+                self.robots.push(prev[r]);
+            }
+        }
+    }
+
+    /// Calls `f(v, p)` for every target move `u -> v` (probability `p`) that
+    /// alive set `a`'s robots, moving `prev -> pos`, do not catch by a swap;
+    /// `self.robots` must hold that set ([`Self::load_robots`]). The forward
+    /// step and its adjoint both walk the transitions through here.
+    fn for_each_uncaught_move(
+        &mut self,
+        a: usize,
+        u: NodeId,
+        prev: &[NodeId],
+        pos: &[NodeId],
+        mut f: impl FnMut(NodeId, f64),
+    ) {
+        let (swap, nr) = (self.swap, self.nr);
+        if self.reactive {
+            Motion::adversarial_choices(self.g, u, &self.robots, &mut self.choices);
+            let p = 1.0 / self.choices.len() as f64;
+            for &v in &self.choices {
+                if !(swap && swapped(a, nr, prev, pos, u, v)) {
+                    f(v, p);
+                }
+            }
+        } else {
+            self.s.target.motion.for_each_successor(self.g, u, |v, p| {
+                if !(swap && swapped(a, nr, prev, pos, u, v)) {
+                    f(v, p);
+                }
+            });
+        }
+    }
+
     /// `out = L_t^T w` (the backward step without the `+1`); `w` is scratch.
     pub fn step_back(
         &mut self,
@@ -456,31 +475,10 @@ impl<'a> Dense<'a> {
                 }
                 continue;
             }
-            self.robots.clear();
-            for r in 0..self.nr {
-                if a >> r & 1 == 1 {
-                    self.robots.push(prev[r]);
-                }
-            }
+            self.load_robots(a, prev);
             for u in 0..n {
                 let mut acc = 0.0;
-                if self.reactive {
-                    Motion::adversarial_choices(self.g, u, &self.robots, &mut self.choices);
-                    let p = 1.0 / self.choices.len() as f64;
-                    for &v in &self.choices {
-                        if !(self.swap && swapped(a, self.nr, prev, pos, u, v)) {
-                            acc += wrow[v] * p;
-                        }
-                    }
-                } else {
-                    let swap = self.swap;
-                    let nr = self.nr;
-                    self.s.target.motion.for_each_successor(self.g, u, |v, p| {
-                        if !(swap && swapped(a, nr, prev, pos, u, v)) {
-                            acc += wrow[v] * p;
-                        }
-                    });
-                }
+                self.for_each_uncaught_move(a, u, prev, pos, |v, p| acc += wrow[v] * p);
                 orow[u] = acc;
             }
         }

@@ -33,7 +33,7 @@
 use super::dense::{dense_exact_reason, Dense, SparseDelta, Tables, MAX_DENSE_ROBOTS};
 use super::{pad_paths, paths_to_json, Algorithm, Policy, PrepareContext, Prepared};
 use crate::exact::{self, ExactLimits};
-use crate::graph::NodeId;
+use crate::graph::{Graph, NodeId};
 use crate::model::{FailedRobots, Scenario};
 use serde::{Deserialize, Serialize};
 
@@ -465,6 +465,31 @@ struct SparseWindow<'b> {
     candidates: u64,
 }
 
+/// Robot `r`'s node before step `a + k` of a window re-routing its steps
+/// `a..=b` (`walk` holds the window's first `k` nodes), and the nodes it may
+/// take at that step: neighbours from which it can still re-join its path at
+/// `b + 1` (any, when the window runs to `t_max`). Both window searches
+/// enumerate their walks through here.
+fn window_moves<'g>(
+    g: &'g Graph,
+    paths: &[Vec<NodeId>],
+    r: usize,
+    (a, b): (usize, usize),
+    k: usize,
+    walk: &[NodeId],
+    tm: usize,
+) -> (NodeId, impl Iterator<Item = NodeId> + 'g) {
+    let t = a + k;
+    let from = if k == 0 { paths[r][a - 1] } else { walk[k - 1] };
+    let rejoin = (b < tm).then(|| paths[r][b + 1]);
+    let moves = g
+        .closed_neighbourhood(from)
+        .iter()
+        .map(|&x| x as NodeId)
+        .filter(move |&x| rejoin.is_none_or(|y| g.distance(x, y) as usize <= b + 1 - t));
+    (from, moves)
+}
+
 /// The window search on differences: `Delta_t = M'_t - M_t` stays
 /// supported near the changed nodes, and `E' - E = sum_{a <= s < b} |Delta_s| + W_b . Delta_b`
 /// (for local scenarios `L_{b+1}` does not depend on the nodes at `b`).
@@ -475,25 +500,14 @@ fn sparse_dfs(d: &mut Dense, tb: &Tables, w: &mut SparseWindow, k: usize, acc: f
     let (n, ns) = (d.n, d.ns);
     let t = w.a + k;
     let r = w.r;
-    let from = if k == 0 {
-        tb.paths[r][w.a - 1]
-    } else {
-        w.walk[k - 1]
-    };
-    let target = (w.b < tm).then(|| tb.paths[r][w.b + 1]);
+    let (_, moves) = window_moves(g, &tb.paths, r, (w.a, w.b), k, &w.walk, tm);
     let old = tb.paths[r][t];
     {
         let (dl, _) = w.deltas.split_at_mut(k + 1);
         d.y_sparse(t as u32, &mut dl[k], &mut w.ys[k]);
     }
     let mut pos: Vec<NodeId> = tb.paths.iter().map(|q| q[t]).collect();
-    for &x in g.closed_neighbourhood(from) {
-        let x = x as NodeId;
-        if let Some(y) = target {
-            if g.distance(x, y) as usize > w.b + 1 - t {
-                continue;
-            }
-        }
+    for x in moves {
         w.walk[k] = x;
         pos[r] = x;
         {
@@ -526,20 +540,10 @@ fn window_dfs(d: &mut Dense, tb: &Tables, w: &mut Window, k: usize, acc: f64) {
     let g = &*s.graph;
     let t = w.a + k;
     let r = w.r;
-    let from = if k == 0 {
-        tb.paths[r][w.a - 1]
-    } else {
-        w.walk[k - 1]
-    };
+    let (from, moves) = window_moves(g, &tb.paths, r, (w.a, w.b), k, &w.walk, tm);
     let target = (w.b < tm).then(|| tb.paths[r][w.b + 1]);
     let (mut prev, mut pos) = (Vec::with_capacity(d.nr), Vec::with_capacity(d.nr));
-    for &x in g.closed_neighbourhood(from) {
-        let x = x as NodeId;
-        if let Some(y) = target {
-            if g.distance(x, y) as usize > w.b + 1 - t {
-                continue;
-            }
-        }
+    for x in moves {
         w.walk[k] = x;
         team_at(&tb.paths, t - 1, r, from, &mut prev);
         team_at(&tb.paths, t, r, x, &mut pos);

@@ -1,6 +1,6 @@
-# Resolved by rmures 0.1.0 from /tmp/pl/table2_planners_fhpe.yaml (defaults written out, --set applied).
+# Resolved by rmures 0.1.0 from experiments/table2_planners.yaml (defaults written out, --set applied).
 # Rerun with: rmures run <this file>
-name: table2_planners_fhpe
+name: table2_planners
 seed: 1
 graph: museum
 robots:
@@ -16,9 +16,12 @@ failure:
 capture: node
 horizon: 2n
 algorithm:
-  fhpe:
-    horizon: 5
-    discount: 0.98
+  resilient_planner:
+    construct_horizon: 4
+    window: 4
+    max_sweeps: 30
+    polish_evaluations: 3000
+    rebuilds: 0
 evaluation:
   runs: 1000
   exact: true
@@ -34,3 +37,5 @@ sweep:
   - 0.1
   - 0.2
   - 0.3
+  algorithm:
+  - fhpe
