@@ -3,7 +3,8 @@
 # at random fails (rho = 0.04, 0.06, 0.08 -> [6, 15, 28], [4, 10, 18], [3, 7, 13]), no
 # pre-deployment failure. Otherwise the paper protocol (depot start, target
 # uniform away from the depot's neighbourhood, random walk, t_max = 2n,
-# 1000 runs). resilient_planner: fixed paths, exact RS; FHPE: Monte Carlo.
+# 1000 runs). resilient_planner: fixed paths, exact RS; FHPE and
+# adaptive_planner (re-plans the survivors after each seen failure): Monte Carlo.
 # Run:
 #   cargo run --release -- run experiments/table3_planners_schedule_n4.yaml --out docs/results/planners/table3_planners_schedule_n4
 name: table3_planners_schedule_n4
@@ -19,4 +20,4 @@ evaluation: {runs: 1000}
 sweep:
   graph: [museum, office]
   failure.in_execution: [{schedule: [6, 15, 28]}, {schedule: [4, 10, 18]}, {schedule: [3, 7, 13]}]
-  algorithm: [fhpe, resilient_planner]
+  algorithm: [fhpe, resilient_planner, adaptive_planner]

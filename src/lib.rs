@@ -44,6 +44,7 @@ pub mod label;
 pub mod model;
 pub mod montecarlo;
 pub mod nn;
+pub mod paper;
 pub mod report;
 pub mod rng;
 pub mod runner;

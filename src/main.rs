@@ -28,7 +28,8 @@ const EXAMPLES: &str = "Examples:
   rmures graph museum
   rmures graph office --dot > office.dot
   rmures eval runs/fig4_toy_learners/cell000-weights.json experiments/quickstart.yaml
-  rmures bench --what all";
+  rmures bench --what all
+  rmures compare docs/results/planners/table2_planners_*";
 
 #[derive(Subcommand)]
 enum Command {
@@ -71,6 +72,25 @@ enum Command {
         /// Write Graphviz DOT to standard output instead.
         #[arg(long)]
         dot: bool,
+    },
+    /// Compare runs with the R-FAC paper's published figures (Tables II-V), as markdown.
+    ///
+    /// Each cell is matched to the paper's table by what it ran (pre-deployment
+    /// failures: Table II; per-step in-execution failures: Table III; the
+    /// authors' failure schedules: Table III as their code ran it; 20 targets:
+    /// Table IV; a reactive target: Table V). One column per algorithm of
+    /// ours (exact RS where the run has it, else Monte Carlo ± its 95 %
+    /// half-width; several files with the same cells, e.g. seeds, give
+    /// `mean (min-max)`), then the paper's figures and whether we beat its best.
+    Compare {
+        /// results.json files, or run directories holding one.
+        #[arg(required = true)]
+        results: Vec<PathBuf>,
+        /// A failure-free run of k = 1..N robots (experiments/team_size_no_failures.yaml):
+        /// adds Table II's alive-set floor, the least RS any policy could reach
+        /// if those plans were optimal.
+        #[arg(long, value_name = "RESULTS")]
+        floor: Option<PathBuf>,
     },
     /// Measure speed and print figures: the engine (Monte Carlo and exact
     /// evaluation on MUSEUM), the planners, and learner training.
@@ -236,6 +256,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             } else {
                 print!("{}", g.describe());
             }
+            Ok(())
+        }
+        Command::Compare { results, floor } => {
+            print!("{}", rmures::paper::compare(&results, floor.as_deref())?);
             Ok(())
         }
         Command::Bench {

@@ -1,7 +1,7 @@
 //! Speed figures of the planners (MUSEUM, paper protocol): planning time of
-//! `resilient_planner`, time per FHPE decision, and the dense evaluator
-//! against [`crate::exact::evaluate`]. `rmures bench` can call [`report`];
-//! today: `cargo test --release --test planners -- --ignored --nocapture planner_speed`.
+//! `resilient_planner`, time per FHPE decision, time per MILP decision (in a
+//! `--features milp` build), and the dense evaluator against
+//! [`crate::exact::evaluate`]. `rmures bench --what planners` prints [`report`].
 
 use super::dense;
 use super::fhpe::{FhpeParams, FhpePlanner};
@@ -71,5 +71,46 @@ pub fn report(robots: usize) -> anyhow::Result<String> {
         secs * 1e3 / s.t_max as f64,
         s.t_max
     );
+    if super::milp::AVAILABLE {
+        milp_report(&s, &mut out);
+    }
     Ok(out)
+}
+
+/// Time per MILP decision along the first steps of an episode without
+/// failures (the settings of experiments/table2_milp.yaml, every step solved).
+fn milp_report(s: &crate::model::Scenario, out: &mut String) {
+    use super::milp::{MilpParams, MilpPlanner};
+    use super::planner::belief;
+    let p = MilpParams {
+        node_limit: 50,
+        time_limit: 2.0,
+        ..MilpParams::default()
+    };
+    let planner = MilpPlanner::new(s, &p);
+    let mut history = vec![s.starts.clone()];
+    let (mut times, mut hits, mut gaps) = (Vec::new(), 0, Vec::new());
+    for _ in 0..10 {
+        let b = belief::from_history(s, &history);
+        let t = Instant::now();
+        let Ok(d) = planner.solve(history.last().expect("non-empty"), &b) else {
+            let _ = writeln!(out, "\n[milp]\n  a solve failed");
+            return;
+        };
+        times.push(t.elapsed().as_secs_f64());
+        hits += usize::from(d.hit_time_limit);
+        gaps.push(d.gap);
+        history.push(d.next);
+    }
+    let mean = times.iter().sum::<f64>() / times.len() as f64;
+    let max = times.iter().cloned().fold(0.0, f64::max);
+    let _ = writeln!(
+        out,
+        "\n[milp, h = 5, warm start, node limit 50, time limit 2 s, no failures]\n  {:.2} s per team decision (mean of the first {} steps, max {:.2} s); {hits} stopped at the time limit; gaps {:.4}-{:.4}",
+        mean,
+        times.len(),
+        max,
+        gaps.iter().cloned().fold(f64::INFINITY, f64::min),
+        gaps.iter().cloned().fold(0.0, f64::max)
+    );
 }

@@ -196,3 +196,32 @@ fn eval_scores_trained_weights_under_another_failure_model() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("not a learner weights file"));
 }
+
+#[test]
+fn compare_puts_a_run_beside_the_papers_table() {
+    let d = scratch("compare");
+    let exp = "name: cmp\ngraph: museum\nrobots: {count: 3}\ntarget: {motion: random_walk, start: uniform_excluding_depot_neighbourhood}\nfailure: {predeployment: 0.1}\nhorizon: 2n\nalgorithm: random_walk\nevaluation: {runs: 200}\nsweep:\n  failure.predeployment: [0.1, 0.2]\n";
+    std::fs::write(d.join("e.yaml"), exp).unwrap();
+    ok(&d, &["run", "e.yaml", "--out", "o", "--quiet"]);
+    let out = ok(&d, &["compare", "o"]);
+    let md = String::from_utf8(out.stdout).unwrap();
+    assert!(md.contains("Table II: pre-deployment failures"), "{md}");
+    // our Monte Carlo figure with its half-width, beside the paper's best (V2DN's 0.169)
+    let row = md
+        .lines()
+        .find(|l| l.starts_with("| MUSEUM | 3 | 0.1 |"))
+        .unwrap_or_else(|| panic!("{md}"));
+    assert!(row.contains('±') && row.contains("0.169 (v2dn)"), "{row}");
+    assert!(
+        md.lines().any(|l| l.starts_with("| MUSEUM | 3 | 0.2 |")),
+        "{md}"
+    );
+    // a file that is not a results.json: a clear error, exit code 2
+    let bad = rmures()
+        .args(["compare", "e.yaml"])
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("e.yaml: not a results.json"));
+}
