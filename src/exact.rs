@@ -164,6 +164,18 @@ pub fn evaluate(
     paths: &[Vec<NodeId>],
     limits: &ExactLimits,
 ) -> Result<ExactResult, ExactError> {
+    evaluate_forced(s, paths, limits, None)
+}
+
+/// [`evaluate`], with the victim of each schedule step given (`(step,
+/// robot)`) instead of drawn uniformly: one failure history of a
+/// closed-loop controller ([`evaluate_controller`]).
+fn evaluate_forced(
+    s: &Scenario,
+    paths: &[Vec<NodeId>],
+    limits: &ExactLimits,
+    victims: Option<&[(u32, usize)]>,
+) -> Result<ExactResult, ExactError> {
     let n = s.num_nodes();
     let nr = s.num_robots();
     if paths.len() != nr {
@@ -248,8 +260,18 @@ pub fn evaluate(
                     add(&mut st.list[j].mass, &state.mass, 1.0);
                     continue;
                 }
-                let w = 1.0 / k as f64;
-                let mut m = state.key.alive;
+                let forced =
+                    victims.map(|v| v.iter().find(|&&(step, _)| step == t).map(|&(_, r)| r));
+                let (w, mut m) = match forced {
+                    // the given victim, if it still functions in this state
+                    Some(Some(r)) if state.key.alive >> r & 1 == 1 => (1.0, 1u64 << r),
+                    Some(_) => {
+                        let j = st.slot(state.key);
+                        add(&mut st.list[j].mass, &state.mass, 1.0);
+                        continue;
+                    }
+                    None => (1.0 / k as f64, state.key.alive),
+                };
                 while m != 0 {
                     let r = m.trailing_zeros() as usize;
                     m &= m - 1;
@@ -376,12 +398,53 @@ fn capture_step(st: &mut States, mut pos: impl FnMut(usize) -> NodeId) -> f64 {
 /// Most robots for which alive sets are enumerated.
 pub const MAX_ENUMERATED_ROBOTS: usize = 16;
 
+/// Most failure histories [`evaluate_controller`] rolls out.
+pub const MAX_HISTORIES: usize = 1 << 20;
+
+/// Every way the schedule's steps can pick their victims among `alive`
+/// (uniformly among the functioning robots; none once all have failed),
+/// pushed with its probability times `p`.
+fn schedule_histories(
+    alive: u64,
+    p: f64,
+    steps: &[u32],
+    sofar: &mut Vec<(u32, usize)>,
+    out: &mut Vec<(u64, f64, Vec<(u32, usize)>)>,
+) {
+    let functioning = sofar.iter().fold(alive, |a, &(_, r)| a & !(1u64 << r));
+    match steps.split_first() {
+        Some((&t, rest)) if functioning != 0 && out.len() <= MAX_HISTORIES => {
+            let w = 1.0 / functioning.count_ones() as f64;
+            let mut m = functioning;
+            while m != 0 {
+                let r = m.trailing_zeros() as usize;
+                m &= m - 1;
+                sofar.push((t, r));
+                schedule_histories(alive, p * w, rest, sofar, out);
+                sofar.pop();
+            }
+        }
+        _ => out.push((alive, p, sofar.clone())),
+    }
+}
+
 /// The trajectory of a deterministic controller when only the robots of
 /// `alive` function (the others stay on their start nodes), `t = 0..=t_max`.
 pub fn rollout(
     s: &Scenario,
     factory: &dyn ControllerFactory,
     alive: u64,
+) -> Result<Vec<Vec<NodeId>>, ExactError> {
+    rollout_with_failures(s, factory, alive, &[])
+}
+
+/// [`rollout`], with robot `r` failing at step `t` for every `(t, r)` of
+/// `failures` (it stays where it stood at `t - 1`).
+pub fn rollout_with_failures(
+    s: &Scenario,
+    factory: &dyn ControllerFactory,
+    mut alive: u64,
+    failures: &[(u32, usize)],
 ) -> Result<Vec<Vec<NodeId>>, ExactError> {
     let nr = s.num_robots();
     let mut pos = s.starts.clone();
@@ -396,6 +459,9 @@ pub fn rollout(
     }
     let mut c = factory.start(crate::rng::stream(0, 0, crate::rng::Purpose::Policy, 0));
     for t in 1..=s.t_max {
+        for &(_, r) in failures.iter().filter(|&&(step, _)| step == t) {
+            alive &= !(1u64 << r);
+        }
         next.copy_from_slice(&pos);
         c.step(t, &pos, &mut next);
         for i in 0..nr {
@@ -414,9 +480,12 @@ pub fn rollout(
 }
 
 /// Exact evaluation of a deterministic closed-loop policy under
-/// pre-deployment failures: one rollout per alive set, each evaluated
-/// exactly with that set's robots certain to function, weighted by the
-/// set's probability (baselines.md section 0).
+/// pre-deployment failures and failure schedules: one rollout per alive set
+/// and per schedule history (which robot fails at each listed step; each
+/// history has probability `prod 1 / #functioning`), each evaluated exactly
+/// with that history certain, weighted by its probability (baselines.md
+/// section 0). Independent per-step failures give every episode its own
+/// history, so they are refused.
 pub fn evaluate_controller(
     s: &Scenario,
     factory: &dyn ControllerFactory,
@@ -425,11 +494,20 @@ pub fn evaluate_controller(
     if !factory.is_deterministic() {
         return Err(ExactError::NotExact("the policy is stochastic".into()));
     }
-    if s.failure.has_in_execution() {
-        return Err(ExactError::NotExact(
-            "a closed-loop policy reacts to in-execution failures, so it has no fixed paths; exact evaluation covers pre-deployment failures only".into(),
-        ));
-    }
+    let schedule: Vec<u32> = match &s.failure.in_execution {
+        ExecFailures::PerStep(p) if p.iter().any(|&p| p > 0.0) => {
+            return Err(ExactError::NotExact(
+                "a closed-loop policy reacts to independent per-step failures, so every episode has its own trajectory; exact evaluation covers pre-deployment failures and schedules".into(),
+            ))
+        }
+        ExecFailures::PerStep(_) => Vec::new(),
+        ExecFailures::Schedule(v) => {
+            let mut v: Vec<u32> = v.iter().copied().filter(|&t| t <= s.t_max).collect();
+            v.sort_unstable();
+            v.dedup();
+            v
+        }
+    };
     let nr = s.num_robots();
     if nr > MAX_ENUMERATED_ROBOTS {
         return Err(ExactError::NotExact(format!("{nr} robots: exact evaluation of a closed-loop policy enumerates 2^N alive sets, N <= {MAX_ENUMERATED_ROBOTS}")));
@@ -442,30 +520,40 @@ pub fn evaluate_controller(
         capture_by_step: vec![0.0; s.t_max as usize + 1],
         peak_states: 0,
     };
-    // alive sets are rolled out in parallel (a planner's decisions dominate)
+    // every (alive set, schedule history) with its probability
+    let mut histories: Vec<(u64, f64, Vec<(u32, usize)>)> = Vec::new();
+    for alive in 0..(1u64 << nr) {
+        let p: f64 = (0..nr)
+            .map(|i| {
+                let q = s.failure.predeployment[i];
+                if alive >> i & 1 == 1 {
+                    1.0 - q
+                } else {
+                    q
+                }
+            })
+            .product();
+        if p > 0.0 {
+            schedule_histories(alive, p, &schedule, &mut Vec::new(), &mut histories);
+        }
+        if histories.len() > MAX_HISTORIES {
+            return Err(ExactError::NotExact(format!(
+                "more than {MAX_HISTORIES} failure histories to roll out"
+            )));
+        }
+    }
+    // histories are rolled out in parallel (a planner's decisions dominate)
     // and summed in their fixed order, so the sum is thread-count independent
-    let parts: Vec<Option<(f64, ExactResult)>> = (0..(1u64 << nr))
-        .into_par_iter()
-        .map(|alive| {
-            let p: f64 = (0..nr)
-                .map(|i| {
-                    let q = s.failure.predeployment[i];
-                    if alive >> i & 1 == 1 {
-                        1.0 - q
-                    } else {
-                        q
-                    }
-                })
-                .product();
-            if p == 0.0 {
-                return Ok(None);
-            }
-            let paths = rollout(s, factory, alive)?;
+    let parts: Vec<Option<(f64, ExactResult)>> = histories
+        .par_iter()
+        .map(|(alive, p, failures)| {
+            let paths = rollout_with_failures(s, factory, *alive, failures)?;
             let mut sub = s.clone();
             sub.failure.predeployment = (0..nr)
                 .map(|i| if alive >> i & 1 == 1 { 0.0 } else { 1.0 })
                 .collect();
-            Ok(Some((p, evaluate(&sub, &paths, limits)?)))
+            let victims = (!schedule.is_empty()).then_some(failures.as_slice());
+            Ok(Some((*p, evaluate_forced(&sub, &paths, limits, victims)?)))
         })
         .collect::<Result<_, ExactError>>()?;
     for (p, r) in parts.into_iter().flatten() {

@@ -409,3 +409,76 @@ fn adaptive_planner_improves_on_its_fixed_plan() {
         "only {below_best_fixed} below the fixed optimum"
     );
 }
+
+/// A fixed plan replayed as a closed-loop controller.
+struct Replay(Vec<Vec<NodeId>>);
+
+impl ControllerFactory for Replay {
+    fn start(&self, _rng: rand_chacha::ChaCha8Rng) -> Box<dyn rmures::algo::Controller + '_> {
+        Box::new(ReplayEpisode(&self.0))
+    }
+    fn is_deterministic(&self) -> bool {
+        true
+    }
+}
+
+struct ReplayEpisode<'a>(&'a [Vec<NodeId>]);
+
+impl rmures::algo::Controller for ReplayEpisode<'_> {
+    fn step(&mut self, t: u32, _positions: &[NodeId], next: &mut [NodeId]) {
+        for (n, p) in next.iter_mut().zip(self.0) {
+            *n = p[(t as usize).min(p.len() - 1)];
+        }
+    }
+}
+
+/// The closed-loop evaluator (one rollout per alive set and schedule
+/// history) agrees with the fixed-path recursion on replayed plans, for
+/// pre-deployment failures and schedules of every length.
+#[test]
+fn controller_histories_match_the_fixed_path_recursion() {
+    let mut checked = 0;
+    for seed in 3000..3060 {
+        let mut s = random_instance(seed);
+        if let ExecFailures::PerStep(p) = &s.failure.in_execution {
+            s.failure.in_execution = if seed % 3 == 0 {
+                ExecFailures::PerStep(vec![0.0; p.len()])
+            } else {
+                // one to three failures, possibly more than there are robots
+                let k = 1 + (seed % 3) as usize;
+                ExecFailures::Schedule((1..=k as u32).map(|j| j.min(s.t_max)).collect())
+            };
+        }
+        let (pl, _) = plan(&s, &ResilientPlannerParams::default());
+        let want = exact::evaluate(&s, &pl, &ExactLimits::default()).unwrap();
+        let got = exact::evaluate_controller(&s, &Replay(pl), &ExactLimits::default()).unwrap();
+        assert!(
+            (want.mean_capture_time - got.mean_capture_time).abs() < 1e-9
+                && (want.capture_probability - got.capture_probability).abs() < 1e-9,
+            "seed {seed}: recursion {} vs histories {}",
+            want.mean_capture_time,
+            got.mean_capture_time
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 60);
+}
+
+/// FHPE under a failure schedule: the exact figure (one rollout per failure
+/// history) agrees with Monte Carlo.
+#[test]
+fn fhpe_under_a_schedule_is_exact() {
+    let y = "graph: {grid: {width: 4, height: 4}}\nrobots: {count: 3, start: [1, 1, 1]}\ntarget: {motion: random_walk}\nfailure: {in_execution: {schedule: [2, 5]}}\nhorizon: 12\nalgorithm: {fhpe: {horizon: 3}}\nevaluation: {runs: 20000, exact: true}\n";
+    let exp = rmures::config::load_text("t.yaml", y, ".".as_ref(), "t", &[]).unwrap();
+    let c = rmures::runner::run(&exp, &rmures::runner::RunOptions::default(), &())
+        .unwrap()
+        .cells
+        .remove(0);
+    let exact = c.exact_mean_capture_time.expect("exact under a schedule");
+    let se = c.ci95_half_width.unwrap() / 1.96;
+    assert!(
+        (c.mean_capture_time - exact).abs() < 4.0 * se,
+        "Monte Carlo {} vs exact {exact} (se {se})",
+        c.mean_capture_time
+    );
+}
