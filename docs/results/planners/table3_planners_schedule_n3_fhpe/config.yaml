@@ -1,6 +1,6 @@
-# Resolved by rmures 0.1.0 from /tmp/pl/table3_planners_schedule_n3_fhpe.yaml (defaults written out, --set applied).
+# Resolved by rmures 0.1.0 from experiments/table3_planners_schedule_n3.yaml (defaults written out, --set applied).
 # Rerun with: rmures run <this file>
-name: table3_planners_schedule_n3_fhpe
+name: table3_planners_schedule_n3
 seed: 1
 graph: museum
 robots:
@@ -19,9 +19,12 @@ failure:
 capture: node
 horizon: 2n
 algorithm:
-  fhpe:
-    horizon: 5
-    discount: 0.98
+  resilient_planner:
+    construct_horizon: 4
+    window: 4
+    max_sweeps: 30
+    polish_evaluations: 3000
+    rebuilds: 0
 evaluation:
   runs: 1000
 sweep:
@@ -38,3 +41,5 @@ sweep:
   - schedule:
     - 4
     - 10
+  algorithm:
+  - fhpe

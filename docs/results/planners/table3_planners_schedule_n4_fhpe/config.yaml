@@ -1,6 +1,6 @@
-# Resolved by rmures 0.1.0 from /tmp/pl/table3_planners_schedule_n4_fhpe.yaml (defaults written out, --set applied).
+# Resolved by rmures 0.1.0 from experiments/table3_planners_schedule_n4.yaml (defaults written out, --set applied).
 # Rerun with: rmures run <this file>
-name: table3_planners_schedule_n4_fhpe
+name: table3_planners_schedule_n4
 seed: 1
 graph: museum
 robots:
@@ -20,9 +20,12 @@ failure:
 capture: node
 horizon: 2n
 algorithm:
-  fhpe:
-    horizon: 5
-    discount: 0.98
+  resilient_planner:
+    construct_horizon: 4
+    window: 4
+    max_sweeps: 30
+    polish_evaluations: 3000
+    rebuilds: 0
 evaluation:
   runs: 1000
 sweep:
@@ -42,3 +45,5 @@ sweep:
     - 3
     - 7
     - 13
+  algorithm:
+  - fhpe
