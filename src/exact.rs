@@ -401,6 +401,10 @@ pub const MAX_ENUMERATED_ROBOTS: usize = 16;
 /// Most failure histories [`evaluate_controller`] rolls out.
 pub const MAX_HISTORIES: usize = 1 << 20;
 
+/// One failure history: the alive set after deployment, its probability,
+/// and the `(step, robot)` failures of the schedule.
+type History = (u64, f64, Vec<(u32, usize)>);
+
 /// Every way the schedule's steps can pick their victims among `alive`
 /// (uniformly among the functioning robots; none once all have failed),
 /// pushed with its probability times `p`.
@@ -409,7 +413,7 @@ fn schedule_histories(
     p: f64,
     steps: &[u32],
     sofar: &mut Vec<(u32, usize)>,
-    out: &mut Vec<(u64, f64, Vec<(u32, usize)>)>,
+    out: &mut Vec<History>,
 ) {
     let functioning = sofar.iter().fold(alive, |a, &(_, r)| a & !(1u64 << r));
     match steps.split_first() {
@@ -521,7 +525,7 @@ pub fn evaluate_controller(
         peak_states: 0,
     };
     // every (alive set, schedule history) with its probability
-    let mut histories: Vec<(u64, f64, Vec<(u32, usize)>)> = Vec::new();
+    let mut histories: Vec<History> = Vec::new();
     for alive in 0..(1u64 << nr) {
         let p: f64 = (0..nr)
             .map(|i| {
