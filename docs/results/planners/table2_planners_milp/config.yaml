@@ -1,0 +1,40 @@
+# Resolved by rmures 0.1.0 from experiments/table2_milp.yaml (defaults written out, --set applied).
+# Rerun with: rmures run <this file>
+name: table2_milp
+seed: 2024
+graph: museum
+robots:
+  count: 3
+target:
+  motion: random_walk
+  start: uniform_excluding_depot_neighbourhood
+  count: 1
+failure:
+  predeployment: 0.1
+  in_execution: 0.0
+  failed_robots: withdraw
+capture: node
+horizon: 2n
+algorithm:
+  milp:
+    horizon: 5
+    discount: 0.98
+    gap: 0.01
+    node_limit: 50
+    time_limit: 2.0
+    warm_start: true
+    replan_every: 5
+evaluation:
+  runs: 1000
+sweep:
+  graph:
+  - museum
+  - office
+  robots.count:
+  - 3
+  - 4
+  - 5
+  failure.predeployment:
+  - 0.1
+  - 0.2
+  - 0.3
