@@ -1,0 +1,22 @@
+# Paper Table III, MILP column, reading 2 (the authors' failure schedules,
+# baselines.md divergence 7), N = 4: at each listed step one functioning
+# robot chosen uniformly fails (rho = 0.04, 0.06, 0.08 -> [6, 15, 28], [4, 10, 18],
+# [3, 7, 13]). Paper protocol otherwise (depot start, target uniform away from
+# the depot's neighbourhood, random walk, t_max = 2n, 1000 Monte Carlo runs;
+# a schedule has 4! = 24 failure histories, and the MILP's decisions are
+# memoised by history). Solver settings as experiments/table2_milp.yaml.
+# Needs the HiGHS build:
+#   . scripts/milp-env.sh && cargo run --release --features milp -- run experiments/table3_milp_schedule_n4.yaml --out docs/results/planners/table3_planners_schedule_n4_milp
+name: table3_milp_schedule_n4
+seed: 1
+graph: museum
+robots: {count: 4}
+target: {motion: random_walk, start: uniform_excluding_depot_neighbourhood}
+failure: {predeployment: 0.0, in_execution: {schedule: [6, 15, 28]}, failed_robots: withdraw}
+capture: node
+horizon: 2n
+algorithm: {milp: {horizon: 5, discount: 0.98, replan_every: 5, node_limit: 50, time_limit: 2}}
+evaluation: {runs: 1000}
+sweep:
+  graph: [museum, office]
+  failure.in_execution: [{schedule: [6, 15, 28]}, {schedule: [4, 10, 18]}, {schedule: [3, 7, 13]}]
