@@ -198,7 +198,7 @@ pub fn place(cell: &serde_json::Value) -> Option<(Key, f64, Option<f64>)> {
     };
     let pre = rho_pre > 0.0;
     let rho = if pre { rho_pre } else { rho_exec };
-    let (table, rho, (value, ci)) = if targets > 1 {
+    let (table, rho, (value, ci)) = if targets == 20 {
         let caught = num("exact_mean_targets_captured")
             .map(|v| (v, None))
             .or_else(|| {
@@ -208,6 +208,8 @@ pub fn place(cell: &serde_json::Value) -> Option<(Key, f64, Option<f64>)> {
                 ))
             })?;
         (Table::MultiTarget(pre), rho, caught)
+    } else if targets > 1 {
+        return None; // the paper's multi-target table has 20 targets
     } else if reactive {
         (Table::Adversarial(pre), rho, rs()?)
     } else if let Some(steps) = schedule {
@@ -508,6 +510,16 @@ mod tests {
             Some((Table::Adversarial(true), 1000, 0.3, true))
         );
         assert_eq!(k(cell(serde_json::json!({}))), None); // no failures: not in the paper
+        let caught = serde_json::json!({"rho_pre": 0.2, "targets": 20, "mean_targets_captured": 15.0,
+            "targets_captured_ci95_half_width": 0.3});
+        assert_eq!(
+            k(cell(caught)),
+            Some((Table::MultiTarget(true), 2000, 15.0, true))
+        );
+        assert_eq!(
+            k(cell(serde_json::json!({"rho_pre": 0.2, "targets": 5}))),
+            None
+        );
         assert_eq!(
             k(cell(serde_json::json!({"failure_schedule": [9, 9]}))),
             None
