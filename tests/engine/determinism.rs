@@ -67,3 +67,14 @@ fn a_cell_does_not_depend_on_the_other_cells() {
     );
     assert_eq!(both, alone);
 }
+
+#[test]
+fn closed_loop_planners_are_identical_across_thread_counts() {
+    // pre-deployment failures and a schedule: exact rollouts per failure
+    // history run in parallel, Monte Carlo episodes share the decision memo
+    let y = "graph: {grid: {width: 4, height: 3}}\nrobots: {count: 3, start: [1, 1, 1]}\nfailure: {predeployment: 0.2, in_execution: {schedule: [3, 6]}}\nhorizon: 14\nalgorithm: fhpe\nevaluation: {runs: 3000}\nsweep:\n  algorithm: [fhpe, adaptive_planner]\n";
+    let one = json(y, 1);
+    assert_eq!(one, json(y, 2), "1 vs 2 threads differ");
+    assert_eq!(one, json(y, 3), "1 vs 3 threads differ");
+    assert!(one.contains("adaptive_planner") && one.contains("exact_resiliency_score"));
+}
