@@ -146,6 +146,18 @@ impl States {
         }
     }
 
+    /// Drops the states without mass (robots certain to fail before
+    /// deployment leave their alive branch empty).
+    fn prune(&mut self) {
+        self.list.retain(|s| s.mass.iter().any(|&m| m != 0.0));
+        self.index = self
+            .list
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (s.key.clone(), i))
+            .collect();
+    }
+
     fn check(&self, limits: &ExactLimits, t: u32) -> Result<(), ExactError> {
         if self.list.len() > limits.max_states {
             return Err(ExactError::TooManyStates {
@@ -224,6 +236,7 @@ fn evaluate_forced(
             }
         }
     }
+    st.prune();
     st.check(limits, 0)?;
     by_step[0] = capture_step(&mut st, |r| at(r, 0));
 
@@ -466,6 +479,14 @@ pub fn rollout_with_failures(
         for &(_, r) in failures.iter().filter(|&&(step, _)| step == t) {
             alive &= !(1u64 << r);
         }
+        if alive == 0 {
+            // nobody functions any more: the episode asks for no decision
+            for p in &mut paths {
+                let last = *p.last().expect("non-empty");
+                p.resize(s.t_max as usize + 1, last);
+            }
+            return Ok(paths);
+        }
         next.copy_from_slice(&pos);
         c.step(t, &pos, &mut next);
         for i in 0..nr {
@@ -548,7 +569,7 @@ pub fn evaluate_controller(
     }
     // histories are rolled out in parallel (a planner's decisions dominate)
     // and summed in their fixed order, so the sum is thread-count independent
-    let parts: Vec<Option<(f64, ExactResult)>> = histories
+    let parts: Vec<(f64, ExactResult)> = histories
         .par_iter()
         .map(|(alive, p, failures)| {
             let paths = rollout_with_failures(s, factory, *alive, failures)?;
@@ -557,10 +578,10 @@ pub fn evaluate_controller(
                 .map(|i| if alive >> i & 1 == 1 { 0.0 } else { 1.0 })
                 .collect();
             let victims = (!schedule.is_empty()).then_some(failures.as_slice());
-            Ok(Some((*p, evaluate_forced(&sub, &paths, limits, victims)?)))
+            Ok((*p, evaluate_forced(&sub, &paths, limits, victims)?))
         })
         .collect::<Result<_, ExactError>>()?;
-    for (p, r) in parts.into_iter().flatten() {
+    for (p, r) in parts {
         total.mean_capture_time += p * r.mean_capture_time;
         total.capture_probability += p * r.capture_probability;
         for (a, b) in total.capture_by_step.iter_mut().zip(&r.capture_by_step) {

@@ -212,7 +212,7 @@ pub fn place(cell: &serde_json::Value) -> Option<(Key, f64, Option<f64>)> {
         return None; // the paper's multi-target table has 20 targets
     } else if reactive {
         (Table::Adversarial(pre), rho, rs()?)
-    } else if let Some(steps) = schedule {
+    } else if let (Some(steps), false) = (schedule, pre) {
         let s = figures()
             .schedules
             .iter()
@@ -418,7 +418,7 @@ pub fn compare(files: &[impl AsRef<Path>], floor: Option<&Path>) -> anyhow::Resu
             "\n({unplaced} cell(s) match no cell of the paper's tables and are left out.)"
         );
     }
-    if ours.is_empty() {
+    if current.is_none() {
         anyhow::bail!("no cell of these results matches a cell of the paper's Tables II-V");
     }
     Ok(out)

@@ -164,7 +164,8 @@ pub fn run(
     opts: &RunOptions,
     obs: &dyn RunObserver,
 ) -> anyhow::Result<RunOutput> {
-    run_cells(exp, opts, &|cell| run_cell(cell, opts, obs), obs)
+    let planners = crate::algo::planner::Registry::default();
+    run_cells(exp, opts, &|cell| run_cell(cell, opts, obs, &planners), obs)
 }
 
 /// Evaluates trained learner weights (`weights.json` of a v2dn/vdn cell) on
@@ -237,8 +238,14 @@ fn run_cells(
     })
 }
 
-/// Runs one cell (in the current rayon pool).
-pub fn run_cell(cell: &Cell, opts: &RunOptions, obs: &dyn RunObserver) -> anyhow::Result<CellRun> {
+/// Runs one cell (in the current rayon pool); `planners` holds the
+/// planners its run's cells share.
+pub fn run_cell(
+    cell: &Cell,
+    opts: &RunOptions,
+    obs: &dyn RunObserver,
+    planners: &crate::algo::planner::Registry,
+) -> anyhow::Result<CellRun> {
     let s = &cell.scenario;
     let raw = &cell.raw;
     let algo = raw.algorithm.build();
@@ -248,6 +255,7 @@ pub fn run_cell(cell: &Cell, opts: &RunOptions, obs: &dyn RunObserver) -> anyhow
         &PrepareContext {
             seed: raw.seed,
             cell_key: cell.key,
+            planners: planners.clone(),
         },
     )?;
     let prepare_seconds = t0.elapsed().as_secs_f64();

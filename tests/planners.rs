@@ -360,10 +360,7 @@ fn planner_speed() {
 #[test]
 fn adaptive_planner_improves_on_its_fixed_plan() {
     use rmures::algo::{AdaptivePlannerAlgorithm, Algorithm, Policy, PrepareContext};
-    let ctx = PrepareContext {
-        seed: 0,
-        cell_key: 0,
-    };
+    let ctx = PrepareContext::default();
     let params = ResilientPlannerParams::default();
     let (mut checked, mut better, mut below_best_fixed) = (0, 0, 0);
     for seed in 2000..2080 {

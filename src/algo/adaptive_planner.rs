@@ -23,10 +23,11 @@
 //! has been asked to move once (so every robot's state is known); its model
 //! of the rest of the episode is then exact, and the controller is never
 //! worse than the fixed plan it starts from. With in-execution failures it
-//! re-plans at once, and its belief counts a failed robot as searching up to
-//! the last move it was seen to make (an approximation: a robot that fails
-//! while its plan keeps it still is only noticed when the plan next moves
-//! it).
+//! re-plans at once, with an approximate model: its belief counts a failed
+//! robot as searching up to the last move it was seen to make, a robot that
+//! fails while its plan keeps it still is only noticed when the plan next
+//! moves it, and a robot not yet seen to move is taken to function (its
+//! pre-deployment probability is not carried into the re-plan).
 //!
 //! The controller is a function of the position history, so it is
 //! deterministic: under pre-deployment failures it is evaluated exactly, one

@@ -69,12 +69,12 @@ impl Algorithm for Fhpe {
         }
         Ok(())
     }
-    fn prepare(&self, s: &Scenario, _ctx: &PrepareContext) -> anyhow::Result<Prepared> {
+    fn prepare(&self, s: &Scenario, ctx: &PrepareContext) -> anyhow::Result<Prepared> {
         self.check(s).map_err(anyhow::Error::msg)?;
         // failures are ignored, so cells differing only in them share decisions
         let key = planner::failure_blind_key("fhpe", s, &self.0);
         let planner: Arc<Memoized<FhpePlanner>> =
-            planner::shared(key, || FhpePlanner::new(s, &self.0));
+            ctx.planners.shared(key, || FhpePlanner::new(s, &self.0));
         let mut extras = serde_json::Map::new();
         extras.insert(
             "belief_motion".into(),

@@ -157,15 +157,18 @@ impl Algorithm for MilpAlgorithm {
         }
         Ok(())
     }
-    fn prepare(&self, s: &Scenario, _ctx: &PrepareContext) -> anyhow::Result<Prepared> {
+    fn prepare(&self, s: &Scenario, ctx: &PrepareContext) -> anyhow::Result<Prepared> {
         self.check(s).map_err(anyhow::Error::msg)?;
         let mut extras = serde_json::Map::new();
         extras.insert("milp_horizon".into(), self.0.horizon.into());
         extras.insert("milp_replan_every".into(), self.0.replan_every.into());
+        if let Ok(opts) = std::env::var("RMURES_HIGHS_OPTS") {
+            extras.insert("highs_options_from_environment".into(), opts.into());
+        }
         // the decisions ignore failures: cells differing only in their
         // failure model share them
         let key = planner::failure_blind_key("milp", s, &self.0);
-        let planner = planner::shared(key, || MilpPlanner::new(s, &self.0));
+        let planner = ctx.planners.shared(key, || MilpPlanner::new(s, &self.0));
         Ok(Prepared {
             policy: Policy::Controller(Box::new(planner)),
             extras,
@@ -419,6 +422,12 @@ pub fn solve(
         model.set_option("output_flag", true);
         model.set_option("log_to_console", true);
     }
+    model.set_option("threads", 1);
+    model.set_option("random_seed", 0);
+    model.set_option("mip_max_nodes", p.node_limit as i32);
+    model.set_option("mip_rel_gap", p.gap);
+    model.set_option("time_limit", p.time_limit);
+    // a diagnostic override of any option (recorded in results.json's extras)
     if let Ok(opts) = std::env::var("RMURES_HIGHS_OPTS") {
         for kv in opts.split(',').filter(|x| !x.is_empty()) {
             let (k, v) = kv.split_once('=').unwrap_or((kv, ""));
@@ -433,15 +442,10 @@ pub fn solve(
             }
         }
     }
-    model.set_option("threads", 1);
-    model.set_option("random_seed", 0);
-    model.set_option("mip_max_nodes", p.node_limit as i32);
-    model.set_option("mip_rel_gap", p.gap);
-    model.set_option("time_limit", p.time_limit);
     if warm.is_some() {
-        model
-            .try_set_solution(Some(&init), None, None, None)
-            .map_err(|e| format!("HiGHS refused the warm start: {e:?}"))?;
+        if let Err(e) = model.try_set_solution(Some(&init), None, None, None) {
+            tracing::warn!("milp: HiGHS refused the warm start ({e:?}); solving without it");
+        }
     }
     let solved = model.solve();
     let status = solved.status();

@@ -154,12 +154,14 @@ impl AlgorithmSpec {
 }
 
 /// What an algorithm gets besides the scenario.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct PrepareContext {
     /// The experiment's master seed.
     pub seed: u64,
     /// The cell's key (see [`crate::rng`]).
     pub cell_key: u64,
+    /// Planners shared by the cells of this run ([`planner::Registry`]).
+    pub planners: planner::Registry,
 }
 
 /// A file an algorithm wants written beside results.json (learning curves, weights).

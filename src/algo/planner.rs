@@ -34,7 +34,9 @@ pub trait HistoryPlanner: Send + Sync {
 
 /// A cache of pure values computed once per key: a second caller of a key
 /// being computed waits for it instead of computing it again, so the number
-/// of computations does not depend on how threads interleave.
+/// of computations does not depend on how threads interleave. The waiting
+/// caller blocks its thread, so a computation must not use rayon itself (a
+/// rayon worker blocked here could be the one the computation waits for).
 pub struct OnceMap<K, V> {
     map: Mutex<HashMap<K, Arc<OnceLock<V>>>>,
 }
@@ -121,36 +123,47 @@ impl<P: HistoryPlanner> Memoized<P> {
     }
 }
 
-/// Planners shared by every cell of a process that needs the same one.
-static SHARED: OnceLock<Mutex<HashMap<String, Arc<dyn Any + Send + Sync>>>> = OnceLock::new();
-
-/// The memoised planner registered under `key`, made by `make` on first use.
+/// Planners shared by the cells of one run (`runner::run`) that need the
+/// same one.
 ///
 /// A planner that ignores failures makes the same decisions for every
 /// failure model, so cells that differ only in `rho` (a Table II row) can
-/// share its decisions: `key` must capture everything else the planner
-/// depends on. Sharing saves time only; every cached value is what the
-/// planner would compute anyway.
-pub fn shared<P: HistoryPlanner + 'static>(
-    key: String,
-    make: impl FnOnce() -> P,
-) -> Arc<Memoized<P>> {
-    let mut reg = SHARED
-        .get_or_init(Default::default)
-        .lock()
-        .expect("planner registry");
-    if let Some(m) = reg
-        .get(&key)
-        .and_then(|a| a.clone().downcast::<Memoized<P>>().ok())
-    {
-        return m;
+/// share its decisions: the key must capture everything else the planner
+/// depends on ([`failure_blind_key`]). Sharing saves time only: every cached
+/// value is what the planner would compute anyway (except for a MILP solve
+/// stopped by its time limit, which then serves every cell of the row
+/// alike). A registry lives as long as its run, so runs never share.
+#[derive(Clone, Default)]
+pub struct Registry(Arc<Mutex<HashMap<String, Arc<dyn Any + Send + Sync>>>>);
+
+impl std::fmt::Debug for Registry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let n = self.0.lock().map(|m| m.len()).unwrap_or(0);
+        write!(f, "Registry({n} planners)")
     }
-    let m = Arc::new(Memoized::new(make()));
-    reg.insert(key, m.clone());
-    m
 }
 
-/// The [`shared`] key of a failure-ignoring planner: everything of the
+impl Registry {
+    /// The memoised planner registered under `key`, made by `make` on first use.
+    pub fn shared<P: HistoryPlanner + 'static>(
+        &self,
+        key: String,
+        make: impl FnOnce() -> P,
+    ) -> Arc<Memoized<P>> {
+        let mut reg = self.0.lock().expect("planner registry");
+        if let Some(m) = reg
+            .get(&key)
+            .and_then(|a| a.clone().downcast::<Memoized<P>>().ok())
+        {
+            return m;
+        }
+        let m = Arc::new(Memoized::new(make()));
+        reg.insert(key, m.clone());
+        m
+    }
+}
+
+/// The [`Registry::shared`] key of a failure-ignoring planner: everything of the
 /// scenario it depends on (graph, target model, starts) and its parameters.
 pub fn failure_blind_key(name: &str, s: &Scenario, params: &impl std::fmt::Debug) -> String {
     format!(

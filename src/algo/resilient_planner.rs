@@ -466,9 +466,10 @@ struct SparseWindow<'b> {
 }
 
 /// Robot `r`'s node before step `a + k` of a window re-routing its steps
-/// `a..=b` (`walk` holds the window's first `k` nodes), and the nodes it may
-/// take at that step: neighbours from which it can still re-join its path at
-/// `b + 1` (any, when the window runs to `t_max`). Both window searches
+/// `a..=b` (`walk` holds the window's first `k` nodes), the node at `b + 1`
+/// where the window re-joins its path (none when it runs to `t_max`), and
+/// the nodes it may take at that step: neighbours from which it can still
+/// re-join. Both window searches
 /// enumerate their walks through here.
 fn window_moves<'g>(
     g: &'g Graph,
@@ -478,7 +479,7 @@ fn window_moves<'g>(
     k: usize,
     walk: &[NodeId],
     tm: usize,
-) -> (NodeId, impl Iterator<Item = NodeId> + 'g) {
+) -> (NodeId, Option<NodeId>, impl Iterator<Item = NodeId> + 'g) {
     let t = a + k;
     let from = if k == 0 { paths[r][a - 1] } else { walk[k - 1] };
     let rejoin = (b < tm).then(|| paths[r][b + 1]);
@@ -487,7 +488,7 @@ fn window_moves<'g>(
         .iter()
         .map(|&x| x as NodeId)
         .filter(move |&x| rejoin.is_none_or(|y| g.distance(x, y) as usize <= b + 1 - t));
-    (from, moves)
+    (from, rejoin, moves)
 }
 
 /// The window search on differences: `Delta_t = M'_t - M_t` stays
@@ -500,7 +501,7 @@ fn sparse_dfs(d: &mut Dense, tb: &Tables, w: &mut SparseWindow, k: usize, acc: f
     let (n, ns) = (d.n, d.ns);
     let t = w.a + k;
     let r = w.r;
-    let (_, moves) = window_moves(g, &tb.paths, r, (w.a, w.b), k, &w.walk, tm);
+    let (_, _, moves) = window_moves(g, &tb.paths, r, (w.a, w.b), k, &w.walk, tm);
     let old = tb.paths[r][t];
     {
         let (dl, _) = w.deltas.split_at_mut(k + 1);
@@ -540,8 +541,7 @@ fn window_dfs(d: &mut Dense, tb: &Tables, w: &mut Window, k: usize, acc: f64) {
     let g = &*s.graph;
     let t = w.a + k;
     let r = w.r;
-    let (from, moves) = window_moves(g, &tb.paths, r, (w.a, w.b), k, &w.walk, tm);
-    let target = (w.b < tm).then(|| tb.paths[r][w.b + 1]);
+    let (from, target, moves) = window_moves(g, &tb.paths, r, (w.a, w.b), k, &w.walk, tm);
     let (mut prev, mut pos) = (Vec::with_capacity(d.nr), Vec::with_capacity(d.nr));
     for x in moves {
         w.walk[k] = x;

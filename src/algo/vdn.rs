@@ -1006,7 +1006,7 @@ pub fn bench_training(epochs: u64) -> anyhow::Result<String> {
     };
     let ctx = PrepareContext {
         seed: 1,
-        cell_key: 0,
+        ..Default::default()
     };
     let t0 = std::time::Instant::now();
     let mut tr = Trainer::new(
@@ -1147,7 +1147,11 @@ mod tests {
         } else {
             TeamMixer::Sum
         };
-        let ctx = PrepareContext { seed, cell_key: 3 };
+        let ctx = PrepareContext {
+            seed,
+            cell_key: 3,
+            ..Default::default()
+        };
         let mut tr = Trainer::new(&s, &p, mixer, true, &ctx);
         // parameters uniform in [-1, 1] so that every unit is active somewhere
         for net in tr.nets.iter_mut() {
