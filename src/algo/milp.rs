@@ -30,7 +30,7 @@
 //! sequential-allocation plan from the same belief (`warm_start`), so a
 //! stopped solve still returns a plan at least that good under the MILP's
 //! objective. Decisions ignore failures, so cells differing only in their
-//! failure model share one memo ([`planner::shared`]).
+//! failure model share one memo ([`planner::Registry`]).
 //! The solver is behind the cargo feature `milp` (HiGHS builds from C++ with
 //! cmake); without it the algorithm is known but refuses to run.
 
