@@ -91,6 +91,9 @@ pub struct AdaptivePlanner {
     params: ResilientPlannerParams,
     initial: Arc<Vec<Vec<NodeId>>>,
     replans: OnceMap<HistoryKey, Arc<Vec<Vec<NodeId>>>>,
+    /// The first time by which the first plan has asked every robot to move
+    /// (`None` if some robot is never asked).
+    all_asked_to_move: Option<usize>,
     planned: AtomicU64,
     kept: AtomicU64,
 }
@@ -100,9 +103,15 @@ impl AdaptivePlanner {
     pub fn new(s: &Scenario, p: &ResilientPlannerParams) -> Self {
         let (mut initial, _) = resilient_planner::plan(s, p);
         pad_paths(&mut initial, s.t_max);
+        let first_move = |p: &Vec<NodeId>| (1..p.len()).find(|&j| p[j] != p[j - 1]);
+        let all_asked_to_move = initial
+            .iter()
+            .map(first_move)
+            .try_fold(0, |acc, t| t.map(|t| acc.max(t)));
         AdaptivePlanner {
             s: s.clone(),
             params: p.clone(),
+            all_asked_to_move,
             initial: Arc::new(initial),
             replans: OnceMap::new(),
             planned: AtomicU64::new(0),
@@ -143,9 +152,7 @@ impl AdaptivePlanner {
 
     /// Has the first plan asked every robot to move by time `k`?
     fn known_by(&self, k: usize) -> bool {
-        self.initial
-            .iter()
-            .all(|p| (1..=k).any(|j| p[j] != p[j - 1]))
+        self.all_asked_to_move.is_some_and(|t| k >= t)
     }
 
     /// The plan after new failures seen at `k = history.len() - 1`.
