@@ -150,6 +150,34 @@ mod with_solver {
     }
 
     #[test]
+    fn replanning_every_horizon_executes_the_plan() {
+        // the target sits 5 hops away, within the horizon h = 5: with theta = 5
+        // the robot executes one plan, with theta = 3 it re-plans once on the
+        // way, and either way arrives at t = 5 as with theta = 1 (when deployed)
+        for theta in [1, 3, 5] {
+            let y = format!("graph: {{line: {{length: 7}}}}\nrobots: {{count: 1, start: 1}}\ntarget: {{motion: stationary, start: {{node: 6}}}}\nhorizon: 10\nalgorithm: {{milp: {{horizon: 5, replan_every: {theta}}}}}\nfailure: {{predeployment: 0.25}}\nevaluation: {{runs: 200}}\n");
+            let exp = config::load_text("t.yaml", &y, ".".as_ref(), "t", &[]).unwrap();
+            let c = runner::run(&exp, &RunOptions::default(), &())
+                .unwrap()
+                .cells
+                .remove(0);
+            assert!(
+                (c.exact_mean_capture_time.unwrap() - (0.75 * 5.0 + 0.25 * 10.0)).abs() < 1e-9,
+                "theta {theta}: {:?}",
+                c.exact_mean_capture_time
+            );
+        }
+        let bad =
+            "graph: museum\nrobots: {count: 2}\nalgorithm: {milp: {horizon: 3, replan_every: 4}}\n";
+        let e = config::load_text("t.yaml", bad, ".".as_ref(), "t", &[]).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("replan_every must be in 1..=horizon"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn decisions_are_deterministic() {
         let s = scenario("graph: office\nrobots: {count: 3}\nalgorithm: random_walk\n");
         let mut b = s.target.start.clone();
