@@ -1,0 +1,48 @@
+# Resolved by rmures 0.1.0 from experiments/table3_milp_schedule_n4.yaml (defaults written out, --set applied).
+# Rerun with: rmures run <this file>
+name: table3_milp_schedule_n4
+seed: 1
+graph: museum
+robots:
+  count: 4
+target:
+  motion: random_walk
+  start: uniform_excluding_depot_neighbourhood
+  count: 1
+failure:
+  predeployment: 0.0
+  in_execution:
+    schedule:
+    - 6
+    - 15
+    - 28
+  failed_robots: withdraw
+capture: node
+horizon: 2n
+algorithm:
+  milp:
+    horizon: 5
+    discount: 0.98
+    gap: 0.01
+    node_limit: 50
+    time_limit: 2.0
+    warm_start: true
+    replan_every: 5
+evaluation:
+  runs: 1000
+sweep:
+  graph:
+  - office
+  failure.in_execution:
+  - schedule:
+    - 6
+    - 15
+    - 28
+  - schedule:
+    - 4
+    - 10
+    - 18
+  - schedule:
+    - 3
+    - 7
+    - 13
