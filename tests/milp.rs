@@ -37,6 +37,7 @@ fn without_the_feature_milp_is_refused_with_a_hint() {
 #[cfg(feature = "milp")]
 mod with_solver {
     use super::*;
+    use rmures::algo::milp::Formulation;
     use rmures::algo::planner::belief;
 
     use rmures::runner::{self, RunOptions};
@@ -90,11 +91,18 @@ mod with_solver {
             let s = scenario(y);
             let mut b = s.target.start.clone();
             belief::condition(&mut b, &s.starts, &s.target.start);
-            for (h, warm_start) in (1..=3).flat_map(|h| [(h, false), (h, true)]) {
+            let settings = (1..=3).flat_map(|h| {
+                [false, true].into_iter().flat_map(move |warm_start| {
+                    [Formulation::Robots, Formulation::TeamFlow]
+                        .map(|formulation| (h, warm_start, formulation))
+                })
+            });
+            for (h, warm_start, formulation) in settings {
                 let p = MilpParams {
                     horizon: h,
                     gap: 1e-4,
                     warm_start,
+                    formulation,
                     ..MilpParams::default()
                 };
                 let d = MilpPlanner::new(&s, &p).solve(&s.starts, &b).unwrap();
@@ -118,20 +126,35 @@ mod with_solver {
                 // and within HiGHS's default relative gap (1e-4) of it
                 assert!(
                     d.objective >= best - 1e-9 && d.objective <= best + 1e-4 * best.max(1.0),
-                    "h {h} warm {warm_start}: milp {} vs brute {best}\n{y}",
+                    "h {h} warm {warm_start} {formulation:?}: milp {} vs brute {best}\n{y}",
                     d.objective
                 );
                 assert!(d.gap <= 1e-4 + 1e-12, "gap {}", d.gap); // HiGHS's default mip_rel_gap
                 for (i, &v) in d.next.iter().enumerate() {
                     assert!(s.graph.is_move(s.starts[i], v));
                 }
+                // the decoded walks (for the flow, its split into one walk per
+                // robot) are walks from the robots' nodes that realise the objective
+                for (w, &q) in d.walks.iter().zip(&s.starts) {
+                    assert_eq!(w.len(), h + 1);
+                    assert_eq!(w[0], q);
+                    assert!(w.windows(2).all(|m| s.graph.is_move(m[0], m[1])), "{w:?}");
+                }
+                let realised = objective(&s, &b, &d.walks, p.discount);
+                assert!(
+                    (realised - d.objective).abs() <= 1e-6,
+                    "{formulation:?}: walks give {realised}, the solver says {}",
+                    d.objective
+                );
             }
         }
     }
 
     #[test]
     fn it_heads_for_a_known_stationary_target_and_runs_end_to_end() {
-        let y = "graph: {line: {length: 7}}\nrobots: {count: 1, start: 1}\ntarget: {motion: stationary, start: {node: 6}}\nhorizon: 10\nalgorithm: {milp: {horizon: 3}}\nfailure: {predeployment: 0.25}\nevaluation: {runs: 4000}\n";
+        let y = "graph: {line: {length: 7}}\nrobots: {count: 1, start: 1}\ntarget: {motion: stationary, start: {node: 6}}\nhorizon: 10\nalgorithm: {milp: {horizon: 5}}\nfailure: {predeployment: 0.25}\nevaluation: {runs: 4000}\n";
+        // (the target is 5 hops away, so within the horizon: with a shorter one
+        // every plan catches nothing and the MILP has no reason to move)
         let exp = config::load_text("t.yaml", y, ".".as_ref(), "t", &[]).unwrap();
         let c = runner::run(&exp, &RunOptions::default(), &())
             .unwrap()
@@ -195,6 +218,7 @@ mod with_solver {
 #[test]
 #[ignore]
 fn milp_decision_time() {
+    use rmures::algo::milp::Formulation;
     use rmures::algo::planner::belief;
     let settings: Vec<(bool, u32)> = std::env::var("MILP_SETTINGS")
         .ok()
@@ -220,17 +244,24 @@ fn milp_decision_time() {
             ("t = 0", belief::from_history(&s, &history[..1])),
             ("t = 20", belief::from_history(&s, &history)),
         ] {
-            for &(warm_start, node_limit) in &settings {
+            for (&(warm_start, node_limit), formulation) in settings
+                .iter()
+                .flat_map(|x| [(x, Formulation::Robots), (x, Formulation::TeamFlow)])
+                .filter(|(_, f)| {
+                    std::env::var("MILP_FORMULATION").map_or(true, |v| v == format!("{f:?}"))
+                })
+            {
                 let p = MilpParams {
                     warm_start,
                     node_limit,
+                    formulation,
                     ..MilpParams::default()
                 };
                 let planner = MilpPlanner::new(&s, &p);
                 let t = std::time::Instant::now();
                 let d = planner.solve(&s.starts, &b).unwrap();
                 println!(
-                    "{graph} N = {n} {what} warm {warm_start:5} nodes {node_limit:4}: {:.3} s per decision, objective {:.6} (gap {:.4})",
+                    "{graph} N = {n} {what} {formulation:?} warm {warm_start:5} nodes {node_limit:4}: {:.3} s per decision, objective {:.6} (gap {:.4})",
                     t.elapsed().as_secs_f64(),
                     d.objective,
                     d.gap

@@ -23,6 +23,18 @@
 //! relaxation no longer zeroes a node's mass with a robot fraction of 1/n,
 //! which is what made the `M = 1` model slow to close. Failures are ignored as in the paper's baseline: a
 //! failed robot's frozen node is planned for and searched in the belief.
+//! Two encodings of the team's moves (`formulation`): Asfora's binaries
+//! `x[s][tau][v]` per robot (`robots`), or, by default, one integer flow
+//! `f[tau][u -> v]` of identical robots on the time-expanded graph
+//! (`team_flow`), with `sum_v f[0][u -> v]` = the robots at `u` and flow
+//! conservation, and the robots at `v` at `tau` in the `psi` row. Robots are
+//! interchangeable in the model (a perfect sensor, one capture rule), so
+//! every integral flow splits into one walk per robot and the two have the
+//! same integer optimum; the flow has no symmetry between co-located
+//! robots, and HiGHS closes it 4-17 times faster (`rmures bench --what
+//! planners`). The objective is minimised as minus the discounted captured
+//! mass (a column fixed at 1 carries the constant), so the relative gap is
+//! Asfora's, relative to what the plan catches.
 //! Solves are single-threaded with a fixed seed and a node limit (a
 //! deterministic bound); the time limit is only a safety net, and hitting it
 //! is logged and counted (timings.json), because a time-limited incumbent
@@ -53,7 +65,8 @@ pub struct MilpParams {
     /// Discount `gamma` of future capture mass (default 0.98, the paper's).
     #[serde(default = "default_discount")]
     pub discount: f64,
-    /// Relative MIP gap at which a solve stops (deterministic; default 0.01).
+    /// Relative MIP gap at which a solve stops (deterministic; default 0.01),
+    /// relative to the plan's discounted captured mass (Asfora's objective).
     #[serde(default = "default_gap")]
     pub gap: f64,
     /// Branch-and-bound node limit per solve (deterministic; default 500).
@@ -72,6 +85,24 @@ pub struct MilpParams {
     /// `theta = horizon` is the cheap variant.
     #[serde(default = "default_replan_every")]
     pub replan_every: usize,
+    /// How the team's moves are encoded (default `team_flow`).
+    #[serde(default)]
+    pub formulation: Formulation,
+}
+
+/// `milp.formulation`: two encodings of the same model (the same integer
+/// optimum; they differ only in how fast HiGHS closes it).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Formulation {
+    /// Asfora's: a binary `x[s][tau][v]` per robot, time and node. Robots
+    /// at one node are interchangeable, so the model is highly symmetric.
+    Robots,
+    /// One integer flow `f[tau][u -> v]` (how many robots move `u -> v`)
+    /// on the time-expanded graph; any integral flow splits into one walk
+    /// per robot, so the symmetry is gone.
+    #[default]
+    TeamFlow,
 }
 
 fn default_replan_every() -> usize {
@@ -109,6 +140,7 @@ impl Default for MilpParams {
             time_limit: default_time(),
             warm_start: default_warm_start(),
             replan_every: default_replan_every(),
+            formulation: Formulation::default(),
         }
     }
 }
@@ -255,7 +287,7 @@ impl MilpPlanner {
 pub struct MilpDecision {
     /// Every robot's next node.
     pub next: Vec<NodeId>,
-    /// The solver's relative MIP gap (0 when proven optimal).
+    /// The solver's relative MIP gap on the captured mass (0 when proven optimal).
     pub gap: f64,
     /// The discounted uncaught mass of the plan (the objective).
     pub objective: f64,
@@ -292,6 +324,208 @@ impl HistoryPlanner for MilpPlanner {
     }
 }
 
+/// Columns and their warm-start values, in creation order.
+#[cfg(feature = "milp")]
+struct Builder {
+    pb: highs::RowProblem,
+    init: Vec<f64>,
+}
+
+#[cfg(feature = "milp")]
+impl Builder {
+    fn integer(&mut self, hi: f64, init: f64) -> highs::Col {
+        self.init.push(init);
+        self.pb.add_integer_column(0.0, 0.0..=hi)
+    }
+    fn continuous(&mut self, cost: f64, hi: f64, init: f64) -> highs::Col {
+        self.init.push(init);
+        self.pb.add_column(cost, 0.0..=hi)
+    }
+}
+
+/// What a solve plans for: the graph, the robots' nodes, the horizon and
+/// the warm start's walks.
+#[cfg(feature = "milp")]
+#[derive(Clone, Copy)]
+struct Team<'a> {
+    g: &'a crate::graph::Graph,
+    q: &'a [NodeId],
+    h: usize,
+    warm: Option<&'a [Vec<NodeId>]>,
+}
+
+/// How the team's moves are encoded; the capture part is common.
+#[cfg(feature = "milp")]
+enum Moves {
+    /// `x[s][tau]`: (node, column) per robot, for nodes within `tau` hops.
+    Robots(Vec<Vec<Vec<(NodeId, highs::Col)>>>),
+    /// `f[tau]`: ((u, v), column), the number of robots moving `u -> v`
+    /// between `tau` and `tau + 1`.
+    Flow(Vec<Vec<((NodeId, NodeId), highs::Col)>>),
+}
+
+#[cfg(feature = "milp")]
+impl Moves {
+    /// Asfora's per-robot binaries.
+    fn robots(bd: &mut Builder, team: &Team) -> Self {
+        let Team { g, q, h, warm } = *team;
+        let n = g.num_nodes();
+        let mut x: Vec<Vec<Vec<(NodeId, highs::Col)>>> = Vec::with_capacity(q.len());
+        for (r, &qs) in q.iter().enumerate() {
+            let mut per_tau = vec![Vec::new()];
+            for tau in 1..=h {
+                let cols: Vec<(NodeId, highs::Col)> = (0..n)
+                    .filter(|&v| g.distance(qs, v) as usize <= tau)
+                    .map(|v| {
+                        (
+                            v,
+                            bd.integer(1.0, f64::from(warm.map(|w| w[r][tau]) == Some(v))),
+                        )
+                    })
+                    .collect();
+                bd.pb.add_row(
+                    1.0..=1.0,
+                    cols.iter().map(|&(_, c)| (c, 1.0)).collect::<Vec<_>>(),
+                );
+                per_tau.push(cols);
+            }
+            x.push(per_tau);
+        }
+        for per in &x {
+            for tau in 1..h {
+                for &(v, c) in &per[tau + 1] {
+                    // x[tau+1][v] - sum_{u in N[v]} x[tau][u] <= 0
+                    let mut row = vec![(c, 1.0)];
+                    for &u in g.closed_neighbourhood(v) {
+                        if let Some(&(_, cu)) = per[tau].iter().find(|(w, _)| *w == u as NodeId) {
+                            row.push((cu, -1.0));
+                        }
+                    }
+                    bd.pb.add_row(..=0.0, row);
+                }
+            }
+        }
+        Moves::Robots(x)
+    }
+
+    /// One integer flow of identical robots on the time-expanded graph.
+    fn flow(bd: &mut Builder, team: &Team) -> Self {
+        let Team { g, q, h, warm } = *team;
+        let n = g.num_nodes();
+        let size = q.len() as f64;
+        // supply at tau = 0, then the nodes some robot can be at
+        let mut level = vec![0.0; n];
+        for &v in q {
+            level[v] += 1.0;
+        }
+        let mut f: Vec<Vec<((NodeId, NodeId), highs::Col)>> = Vec::with_capacity(h);
+        // the previous layer's inflow columns, by node
+        let mut inflow: Vec<Vec<highs::Col>> = vec![Vec::new(); n];
+        for tau in 0..h {
+            let mut layer = Vec::new();
+            let mut next_in: Vec<Vec<highs::Col>> = vec![Vec::new(); n];
+            for u in 0..n {
+                if tau == 0 && level[u] == 0.0 || tau > 0 && inflow[u].is_empty() {
+                    continue;
+                }
+                let mut out = Vec::new();
+                for &v in g.closed_neighbourhood(u) {
+                    let v = v as NodeId;
+                    let used = warm.map_or(0, |w| {
+                        w.iter().filter(|w| w[tau] == u && w[tau + 1] == v).count()
+                    });
+                    let c = bd.integer(size, used as f64);
+                    out.push((c, 1.0));
+                    next_in[v].push(c);
+                    layer.push(((u, v), c));
+                }
+                if tau == 0 {
+                    bd.pb.add_row(level[u]..=level[u], out);
+                } else {
+                    // what flows out of u is what flowed in
+                    out.extend(inflow[u].iter().map(|&c| (c, -1.0)));
+                    bd.pb.add_row(0.0..=0.0, out);
+                }
+            }
+            f.push(layer);
+            inflow = next_in;
+        }
+        Moves::Flow(f)
+    }
+
+    /// The columns counting the robots at `v` at time `tau >= 1`.
+    fn at(&self, tau: usize, v: NodeId) -> Vec<highs::Col> {
+        match self {
+            Moves::Robots(x) => x
+                .iter()
+                .filter_map(|per| per[tau].iter().find(|(w, _)| *w == v).map(|&(_, c)| c))
+                .collect(),
+            Moves::Flow(f) => f[tau - 1]
+                .iter()
+                .filter(|((_, w), _)| *w == v)
+                .map(|&(_, c)| c)
+                .collect(),
+        }
+    }
+
+    /// Every robot's walk `q, v_1, .., v_h` in the solution `cols`.
+    fn walks(&self, g: &crate::graph::Graph, q: &[NodeId], cols: &[f64]) -> Vec<Vec<NodeId>> {
+        match self {
+            Moves::Robots(x) => x
+                .iter()
+                .zip(q)
+                .map(|(per, &qs)| {
+                    let mut walk = vec![qs];
+                    for cols_tau in &per[1..] {
+                        let prev = *walk.last().expect("non-empty");
+                        let v = cols_tau
+                            .iter()
+                            .find(|&&(_, c)| cols[c.index()] > 0.5)
+                            .map(|&(v, _)| v)
+                            .filter(|&v| g.is_move(prev, v))
+                            .unwrap_or(prev);
+                        walk.push(v);
+                    }
+                    walk
+                })
+                .collect(),
+            Moves::Flow(f) => {
+                // decompose the flow into paths, robots in order, edges in creation order
+                let mut left: Vec<Vec<i64>> = f
+                    .iter()
+                    .map(|layer| {
+                        layer
+                            .iter()
+                            .map(|&(_, c)| cols[c.index()].round() as i64)
+                            .collect()
+                    })
+                    .collect();
+                q.iter()
+                    .map(|&qs| {
+                        let mut walk = vec![qs];
+                        for (tau, layer) in f.iter().enumerate() {
+                            let u = *walk.last().expect("non-empty");
+                            let pick = layer
+                                .iter()
+                                .zip(&left[tau])
+                                .position(|(&((a, _), _), &k)| a == u && k > 0);
+                            let v = match pick {
+                                Some(i) => {
+                                    left[tau][i] -= 1;
+                                    layer[i].0 .1
+                                }
+                                None => u,
+                            };
+                            walk.push(v);
+                        }
+                        walk
+                    })
+                    .collect()
+            }
+        }
+    }
+}
+
 /// Solves the horizon-`h` MILP from nodes `q` and belief `b`.
 #[cfg(feature = "milp")]
 pub fn solve(
@@ -305,44 +539,16 @@ pub fn solve(
     let g = &*s.graph;
     let n = g.num_nodes();
     let h = p.horizon;
-    let mut pb = RowProblem::new();
-    // the warm start's value of every column, in creation order
-    let mut init: Vec<f64> = Vec::new();
+    let mut bd = Builder {
+        pb: RowProblem::new(),
+        init: Vec::new(),
+    };
     let at = |r: usize, tau: usize| warm.map(|w| w[r][tau]);
-    // x[s][tau]: (node, column) for nodes within tau hops; tau = 0 is fixed
-    let mut x: Vec<Vec<Vec<(NodeId, Col)>>> = Vec::with_capacity(q.len());
-    for (r, &qs) in q.iter().enumerate() {
-        let mut per_tau = vec![Vec::new()];
-        for tau in 1..=h {
-            let cols: Vec<(NodeId, Col)> = (0..n)
-                .filter(|&v| g.distance(qs, v) as usize <= tau)
-                .map(|v| {
-                    init.push(f64::from(at(r, tau) == Some(v)));
-                    (v, pb.add_integer_column(0.0, 0.0..=1.0))
-                })
-                .collect();
-            pb.add_row(
-                1.0..=1.0,
-                cols.iter().map(|&(_, c)| (c, 1.0)).collect::<Vec<_>>(),
-            );
-            per_tau.push(cols);
-        }
-        x.push(per_tau);
-    }
-    for per in &x {
-        for tau in 1..h {
-            for &(v, c) in &per[tau + 1] {
-                // x[tau+1][v] - sum_{u in N[v]} x[tau][u] <= 0
-                let mut row = vec![(c, 1.0)];
-                for &u in g.closed_neighbourhood(v) {
-                    if let Some(&(_, cu)) = per[tau].iter().find(|(w, _)| *w == u as NodeId) {
-                        row.push((cu, -1.0));
-                    }
-                }
-                pb.add_row(..=0.0, row);
-            }
-        }
-    }
+    let team = Team { g, q, h, warm };
+    let moves = match p.formulation {
+        Formulation::Robots => Moves::robots(&mut bd, &team),
+        Formulation::TeamFlow => Moves::flow(&mut bd, &team),
+    };
     // Gamma as incoming lists: into[v] = [(u, Gamma(u, v))], from the belief's motion model
     let mut into: Vec<Vec<(NodeId, f64)>> = vec![Vec::new(); n];
     let mut unit = vec![0.0; n];
@@ -358,6 +564,7 @@ pub fn solve(
     let mut prev_beta: Vec<Option<Col>> = vec![None; n];
     let mut prev_const: Vec<f64> = b.to_vec();
     let mut gamma_tau = 1.0;
+    let mut offset = 0.0;
     // upper bounds on alpha: the belief propagated with no capture at all
     let mut alpha_max = b.to_vec();
     // the warm plan's uncaught mass (beta at tau - 1)
@@ -365,6 +572,7 @@ pub fn solve(
     for tau in 1..=h {
         gamma_tau *= p.discount;
         alpha_max = belief::predict(s, &alpha_max);
+        offset += gamma_tau * alpha_max.iter().sum::<f64>();
         let mut occupied = vec![false; n];
         for r in 0..q.len() {
             if let Some(v) = at(r, tau) {
@@ -377,22 +585,19 @@ pub fn solve(
                 warm_beta[v] = (warm_beta[v] - alpha_max[v]).max(0.0);
             }
         }
-        init.extend_from_slice(&warm_beta);
-        let beta: Vec<Col> = (0..n).map(|_| pb.add_column(gamma_tau, 0.0..)).collect();
+        let beta: Vec<Col> = (0..n)
+            .map(|v| bd.continuous(gamma_tau, f64::INFINITY, warm_beta[v]))
+            .collect();
         for v in 0..n {
-            // psi[tau][v] <= sum_s x[s][tau][v]
-            let xs: Vec<Col> = x
-                .iter()
-                .filter_map(|per| per[tau].iter().find(|(w, _)| *w == v).map(|&(_, c)| c))
-                .collect();
+            // psi[tau][v] <= the number of robots at v
+            let xs = moves.at(tau, v);
             let psi = if xs.is_empty() {
                 None
             } else {
-                init.push(f64::from(occupied[v]));
-                let psi = pb.add_column(0.0, 0.0..=1.0);
+                let psi = bd.continuous(0.0, 1.0, f64::from(occupied[v]));
                 let mut row = vec![(psi, 1.0)];
                 row.extend(xs.iter().map(|&c| (c, -1.0)));
-                pb.add_row(..=0.0, row);
+                bd.pb.add_row(..=0.0, row);
                 Some(psi)
             };
             // beta[tau][v] - sum_u Gamma(u,v) beta[tau-1][u] + alpha_max[v] psi >= constant part
@@ -411,11 +616,18 @@ pub fn solve(
                     row.push((psi, alpha_max[v]));
                 }
             }
-            pb.add_row(constant.., row);
+            bd.pb.add_row(constant.., row);
         }
         prev_beta = beta.into_iter().map(Some).collect();
         prev_const = vec![0.0; n];
     }
+    // the objective as minus the discounted capture mass, so that the relative
+    // gap is relative to what the plan catches (the uncaught mass is mostly
+    // out of reach and would make a 1 % gap a loose one): a column fixed at 1
+    // carries the constant sum_tau gamma^tau sum_v alpha_max[tau][v]
+    bd.init.push(1.0);
+    bd.pb.add_column(-offset, 1.0..=1.0);
+    let Builder { pb, init } = bd;
     let mut model = pb.optimise(Sense::Minimise);
     model.make_quiet();
     if std::env::var_os("RMURES_HIGHS_LOG").is_some() {
@@ -468,31 +680,15 @@ pub fn solve(
     if cols.is_empty() {
         return Err("HiGHS found no feasible plan".into());
     }
-    let walks: Vec<Vec<NodeId>> = x
-        .iter()
-        .zip(q)
-        .map(|(per, &qs)| {
-            let mut walk = vec![qs];
-            for cols_tau in &per[1..] {
-                let prev = *walk.last().expect("non-empty");
-                let v = cols_tau
-                    .iter()
-                    .find(|&&(_, c)| cols[c.index()] > 0.5)
-                    .map(|&(v, _)| v)
-                    .filter(|&v| g.is_move(prev, v))
-                    .unwrap_or(prev);
-                walk.push(v);
-            }
-            walk
-        })
-        .collect();
+    let walks = moves.walks(g, q, cols);
     let next = walks.iter().map(|w| w[1]).collect();
     let gap = solved.mip_gap();
-    tracing::debug!(gap, objective = solved.objective_value(), "milp solve");
+    let objective = solved.objective_value() + offset;
+    tracing::debug!(gap, objective, "milp solve");
     Ok(MilpDecision {
         next,
         gap: if gap.is_finite() { gap } else { 0.0 },
-        objective: solved.objective_value(),
+        objective,
         walks,
         hit_time_limit: status == HighsModelStatus::ReachedTimeLimit,
     })

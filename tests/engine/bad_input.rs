@@ -254,6 +254,15 @@ fn cases() -> Vec<(&'static str, String, &'static str, Option<usize>)> {
             Some(5),
         ),
         (
+            "unknown MILP formulation",
+            r(
+                "{fixed_paths: {paths: [[1, 2, 3], [1, 1, 2]]}}",
+                "{milp: {formulation: flow}}",
+            ),
+            "unknown variant `flow`, expected `robots` or `team_flow`",
+            Some(5),
+        ),
+        (
             "unknown motion",
             r("random_walk,", "random_wlk,"),
             "unknown variant `random_wlk`",
