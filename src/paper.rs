@@ -383,16 +383,13 @@ pub fn compare(files: &[impl AsRef<Path>], floor: Option<&Path>) -> anyhow::Resu
             key.2.to_string(),
             format!("{}", key.3 as f64 / 1e4),
         ];
-        let mut ours_best: Option<f64> = None;
+        let mut figures: Vec<(f64, Option<f64>)> = Vec::new();
         for a in &cols {
             row.push(match got.get(*a) {
                 None => "-".into(),
                 Some(o) => {
                     let mean = o.values.iter().sum::<f64>() / o.values.len() as f64;
-                    ours_best = Some(match ours_best {
-                        Some(b) if !better(mean, b) => b,
-                        _ => mean,
-                    });
+                    figures.push((mean, o.ci));
                     fmt_ours(o, mean)
                 }
             });
@@ -405,11 +402,7 @@ pub fn compare(files: &[impl AsRef<Path>], floor: Option<&Path>) -> anyhow::Resu
             );
         }
         row.push(format!("{best:.3} ({best_alg})"));
-        row.push(match ours_best {
-            Some(b) if better(b, best) => "**yes**".into(),
-            Some(_) => "no".into(),
-            None => "-".into(),
-        });
+        row.push(verdict(&figures, best, table.larger_is_better()).into());
         let _ = writeln!(out, "| {} |", row.join(" | "));
     }
     if unplaced > 0 {
@@ -422,6 +415,27 @@ pub fn compare(files: &[impl AsRef<Path>], floor: Option<&Path>) -> anyhow::Resu
         anyhow::bail!("no cell of these results matches a cell of the paper's Tables II-V");
     }
     Ok(out)
+}
+
+/// Do our `figures` (value, Monte Carlo 95 % half-width if not exact) beat
+/// the paper's `best`? `**yes**` when one does beyond its interval (an exact
+/// one by its value), `within noise` when one does only by its mean, `no`
+/// when none does, `-` with none.
+fn verdict(figures: &[(f64, Option<f64>)], best: f64, larger_is_better: bool) -> &'static str {
+    let beats = |v: f64| if larger_is_better { v > best } else { v < best };
+    let sure = |&(v, ci): &(f64, Option<f64>)| {
+        let ci = ci.unwrap_or(0.0);
+        beats(if larger_is_better { v - ci } else { v + ci })
+    };
+    if figures.is_empty() {
+        "-"
+    } else if figures.iter().any(sure) {
+        "**yes**"
+    } else if figures.iter().any(|&(v, _)| beats(v)) {
+        "within noise"
+    } else {
+        "no"
+    }
 }
 
 fn ours_in_table(ours: &BTreeMap<Key, BTreeMap<String, Ours>>, table: Table, alg: &str) -> bool {
@@ -473,6 +487,31 @@ mod tests {
         let want = 0.01 + 0.18 * 0.5 + 0.81 * 0.3;
         assert!((alive_set_floor(&team, "g", 2, 0.1).unwrap() - want).abs() < 1e-12);
         assert_eq!(alive_set_floor(&team, "g", 3, 0.1), None);
+    }
+
+    #[test]
+    fn a_monte_carlo_figure_beats_the_paper_only_beyond_its_interval() {
+        // smaller is better
+        assert_eq!(verdict(&[(0.20, None)], 0.21, false), "**yes**");
+        assert_eq!(verdict(&[(0.20, Some(0.02))], 0.21, false), "within noise");
+        assert_eq!(verdict(&[(0.20, Some(0.005))], 0.21, false), "**yes**");
+        assert_eq!(
+            verdict(&[(0.25, None), (0.20, Some(0.02))], 0.21, false),
+            "within noise"
+        );
+        assert_eq!(
+            verdict(&[(0.20, Some(0.02)), (0.209, None)], 0.21, false),
+            "**yes**"
+        );
+        assert_eq!(
+            verdict(&[(0.22, None), (0.23, Some(0.1))], 0.21, false),
+            "no"
+        );
+        assert_eq!(verdict(&[], 0.21, false), "-");
+        // larger is better (targets caught)
+        assert_eq!(verdict(&[(15.0, Some(0.3))], 14.5, true), "**yes**");
+        assert_eq!(verdict(&[(15.0, Some(0.6))], 14.5, true), "within noise");
+        assert_eq!(verdict(&[(14.0, None)], 14.5, true), "no");
     }
 
     #[test]
