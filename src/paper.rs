@@ -165,7 +165,8 @@ pub fn paper_figures(key: &Key) -> BTreeMap<String, f64> {
 #[derive(Debug, Clone)]
 struct Ours {
     values: Vec<f64>,
-    /// Monte Carlo half-width of the 95 % interval, when the figure is not exact.
+    /// Monte Carlo half-width of the 95 % interval, when the figure is not
+    /// exact (the widest of the values').
     ci: Option<f64>,
 }
 
@@ -326,9 +327,15 @@ pub fn compare(files: &[impl AsRef<Path>], floor: Option<&Path>) -> anyhow::Resu
                 .entry(alg.to_string())
                 .or_insert(Ours {
                     values: Vec::new(),
-                    ci,
+                    ci: None,
                 });
             e.values.push(value);
+            // the widest interval of the values (a mean with any Monte Carlo
+            // value in it is not exact)
+            e.ci = match (e.ci, ci) {
+                (Some(a), Some(b)) => Some(a.max(b)),
+                (a, b) => a.or(b),
+            };
         }
     }
     let mut out = String::new();

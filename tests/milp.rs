@@ -81,6 +81,42 @@ mod with_solver {
     }
 
     #[test]
+    fn a_solve_stopped_at_once_keeps_the_warm_start() {
+        // far too little time to solve MUSEUM with 5 robots: the plan is then
+        // the warm start (FHPE's) or better, never worse and never missing
+        use rmures::algo::fhpe::{FhpeParams, FhpePlanner};
+        let s = scenario("graph: museum\nrobots: {count: 5}\nalgorithm: random_walk\n");
+        let b = belief::from_history(&s, std::slice::from_ref(&s.starts));
+        let fhpe = FhpePlanner::new(
+            &s,
+            &FhpeParams {
+                horizon: 5,
+                discount: 0.98,
+            },
+        )
+        .walks(&b, &s.starts);
+        let warm = objective(&s, &b, &fhpe, 0.98);
+        for formulation in [Formulation::Robots, Formulation::TeamFlow] {
+            let p = MilpParams {
+                time_limit: 1e-3,
+                formulation,
+                ..MilpParams::default()
+            };
+            let d = MilpPlanner::new(&s, &p).solve(&s.starts, &b).unwrap();
+            assert!(d.hit_time_limit, "{formulation:?} solved in 1 ms?");
+            assert!(
+                d.objective <= warm + 1e-9,
+                "{formulation:?}: {} vs the warm start's {warm}",
+                d.objective
+            );
+            assert!(
+                d.gap > 0.0,
+                "{formulation:?}: a 1 ms solve cannot be proven optimal"
+            );
+        }
+    }
+
+    #[test]
     fn the_formulation_reaches_the_brute_force_optimum() {
         let yamls = [
             "graph: {nodes: [1, 2, 3, 4, 5, 6], edges: [[1, 2], [2, 3], [3, 4], [2, 5], [5, 6], [6, 4]]}\nrobots: {count: 2, start: [1, 3]}\ntarget: {motion: random_walk, start: uniform}\nalgorithm: random_walk\n",
@@ -141,6 +177,20 @@ mod with_solver {
                     assert!(w.windows(2).all(|m| s.graph.is_move(m[0], m[1])), "{w:?}");
                 }
                 let realised = objective(&s, &b, &d.walks, p.discount);
+                // the captured mass HiGHS maximised: all the mass the belief
+                // carries, discounted, less what the walks leave uncaught
+                let (mut mass, mut alpha, mut g) = (0.0, b.clone(), 1.0);
+                for _ in 0..h {
+                    g *= p.discount;
+                    alpha = belief::predict(&s, &alpha);
+                    mass += g * alpha.iter().sum::<f64>();
+                }
+                assert!(
+                    (d.captured - (mass - realised)).abs() <= 1e-6,
+                    "{formulation:?}: captured {} vs {}",
+                    d.captured,
+                    mass - realised
+                );
                 assert!(
                     (realised - d.objective).abs() <= 1e-6,
                     "{formulation:?}: walks give {realised}, the solver says {}",

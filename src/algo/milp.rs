@@ -289,6 +289,8 @@ pub struct MilpDecision {
     pub next: Vec<NodeId>,
     /// The solver's relative MIP gap on the captured mass (0 when proven optimal).
     pub gap: f64,
+    /// The discounted captured mass of the plan (what HiGHS maximises).
+    pub captured: f64,
     /// The discounted uncaught mass of the plan (the objective).
     pub objective: f64,
     /// Every robot's planned walk `q, v_1, .., v_h`.
@@ -360,8 +362,12 @@ enum Moves {
     /// `x[s][tau]`: (node, column) per robot, for nodes within `tau` hops.
     Robots(Vec<Vec<Vec<(NodeId, highs::Col)>>>),
     /// `f[tau]`: ((u, v), column), the number of robots moving `u -> v`
-    /// between `tau` and `tau + 1`.
-    Flow(Vec<Vec<((NodeId, NodeId), highs::Col)>>),
+    /// between `tau` and `tau + 1`; `into[tau][v]`: the columns flowing
+    /// into `(tau + 1, v)`, in creation order.
+    Flow {
+        f: Vec<Vec<((NodeId, NodeId), highs::Col)>>,
+        into: Vec<Vec<Vec<highs::Col>>>,
+    },
 }
 
 #[cfg(feature = "milp")]
@@ -419,6 +425,7 @@ impl Moves {
             level[v] += 1.0;
         }
         let mut f: Vec<Vec<((NodeId, NodeId), highs::Col)>> = Vec::with_capacity(h);
+        let mut into: Vec<Vec<Vec<highs::Col>>> = Vec::with_capacity(h);
         // the previous layer's inflow columns, by node
         let mut inflow: Vec<Vec<highs::Col>> = vec![Vec::new(); n];
         for tau in 0..h {
@@ -448,9 +455,10 @@ impl Moves {
                 }
             }
             f.push(layer);
+            into.push(next_in.clone());
             inflow = next_in;
         }
-        Moves::Flow(f)
+        Moves::Flow { f, into }
     }
 
     /// The columns counting the robots at `v` at time `tau >= 1`.
@@ -460,11 +468,7 @@ impl Moves {
                 .iter()
                 .filter_map(|per| per[tau].iter().find(|(w, _)| *w == v).map(|&(_, c)| c))
                 .collect(),
-            Moves::Flow(f) => f[tau - 1]
-                .iter()
-                .filter(|((_, w), _)| *w == v)
-                .map(|&(_, c)| c)
-                .collect(),
+            Moves::Flow { into, .. } => into[tau - 1][v].clone(),
         }
     }
 
@@ -489,7 +493,7 @@ impl Moves {
                     walk
                 })
                 .collect(),
-            Moves::Flow(f) => {
+            Moves::Flow { f, .. } => {
                 // decompose the flow into paths, robots in order, edges in creation order
                 let mut left: Vec<Vec<i64>> = f
                     .iter()
@@ -675,19 +679,31 @@ pub fn solve(
             p.time_limit
         );
     }
-    let sol = solved.get_solution();
-    let cols = sol.columns();
-    if cols.is_empty() {
+    if solved.primal_solution_status() != highs::HighsSolutionStatus::Feasible {
         return Err("HiGHS found no feasible plan".into());
     }
-    let walks = moves.walks(g, q, cols);
+    let sol = solved.get_solution();
+    let walks = moves.walks(g, q, sol.columns());
     let next = walks.iter().map(|w| w[1]).collect();
-    let gap = solved.mip_gap();
-    let objective = solved.objective_value() + offset;
-    tracing::debug!(gap, objective, "milp solve");
+    // the gap relative to the captured mass, computed here: HiGHS divides by
+    // its objective, which is ~0 (and the gap meaningless) when the plan
+    // catches nothing; a bound within HiGHS's absolute gap (1e-6) closes it
+    let upper = solved.objective_value();
+    let lower = solved
+        .double_info_value(c"mip_dual_bound")
+        .unwrap_or(f64::NEG_INFINITY);
+    let captured = -upper;
+    let gap = if upper - lower <= 1e-6 {
+        0.0
+    } else {
+        (upper - lower) / captured.abs().max(1e-12)
+    };
+    let objective = upper + offset;
+    tracing::debug!(gap, objective, captured, "milp solve");
     Ok(MilpDecision {
         next,
-        gap: if gap.is_finite() { gap } else { 0.0 },
+        gap,
+        captured,
         objective,
         walks,
         hit_time_limit: status == HighsModelStatus::ReachedTimeLimit,
