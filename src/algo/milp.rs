@@ -426,9 +426,10 @@ impl Moves {
         }
         let mut f: Vec<Vec<((NodeId, NodeId), highs::Col)>> = Vec::with_capacity(h);
         let mut into: Vec<Vec<Vec<highs::Col>>> = Vec::with_capacity(h);
-        // the previous layer's inflow columns, by node
-        let mut inflow: Vec<Vec<highs::Col>> = vec![Vec::new(); n];
+        let none: Vec<Vec<highs::Col>> = vec![Vec::new(); n];
         for tau in 0..h {
+            // the previous layer's inflow columns, by node
+            let inflow = tau.checked_sub(1).map_or(&none, |t| &into[t]);
             let mut layer = Vec::new();
             let mut next_in: Vec<Vec<highs::Col>> = vec![Vec::new(); n];
             for u in 0..n {
@@ -455,8 +456,7 @@ impl Moves {
                 }
             }
             f.push(layer);
-            into.push(next_in.clone());
-            inflow = next_in;
+            into.push(next_in);
         }
         Moves::Flow { f, into }
     }
