@@ -16,7 +16,7 @@ robots: {count: 3}
 target: {motion: random_walk, start: uniform_excluding_depot_neighbourhood}
 failure: {predeployment: 0.1}
 horizon: 2n
-algorithm: {milp: {horizon: 5, discount: 0.98, replan_every: 5, node_limit: 50, time_limit: 2, formulation: robots}}
+algorithm: {milp: {horizon: 5, discount: 0.98, replan_every: 5, node_limit: 50, lp_iteration_limit: 500, formulation: team_flow}}
 evaluation: {runs: 1000}
 sweep:
   graph: [museum, office]

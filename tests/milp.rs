@@ -80,25 +80,27 @@ mod with_solver {
         out
     }
 
+    /// FHPE's plan from the team's start (the MILP's warm start).
+    fn fhpe_walks(s: &Scenario, b: &[f64]) -> Vec<Vec<NodeId>> {
+        use rmures::algo::fhpe::{FhpeParams, FhpePlanner};
+        let p = FhpeParams {
+            horizon: 5,
+            discount: 0.98,
+        };
+        FhpePlanner::new(s, &p).walks(b, &s.starts)
+    }
+
     #[test]
     fn a_solve_stopped_at_once_keeps_the_warm_start() {
         // far too little time to solve MUSEUM with 5 robots: the plan is then
         // the warm start (FHPE's) or better, never worse and never missing
-        use rmures::algo::fhpe::{FhpeParams, FhpePlanner};
         let s = scenario("graph: museum\nrobots: {count: 5}\nalgorithm: random_walk\n");
         let b = belief::from_history(&s, std::slice::from_ref(&s.starts));
-        let fhpe = FhpePlanner::new(
-            &s,
-            &FhpeParams {
-                horizon: 5,
-                discount: 0.98,
-            },
-        )
-        .walks(&b, &s.starts);
-        let warm = objective(&s, &b, &fhpe, 0.98);
+        let warm = objective(&s, &b, &fhpe_walks(&s, &b), 0.98);
         for formulation in [Formulation::Robots, Formulation::TeamFlow] {
             let p = MilpParams {
                 time_limit: 1e-3,
+                lp_iteration_limit: None,
                 formulation,
                 ..MilpParams::default()
             };
@@ -114,6 +116,68 @@ mod with_solver {
                 "{formulation:?}: a 1 ms solve cannot be proven optimal"
             );
         }
+    }
+
+    #[test]
+    fn a_solve_stopped_by_its_lp_budget_keeps_the_warm_start() {
+        // a budget of 1 simplex iteration fires at HiGHS's first limit check:
+        // the stop is the budget's (not the clock's) and the plan is the warm
+        // start or better
+        let s = scenario("graph: museum\nrobots: {count: 5}\nalgorithm: random_walk\n");
+        let b = belief::from_history(&s, std::slice::from_ref(&s.starts));
+        let warm = objective(&s, &b, &fhpe_walks(&s, &b), 0.98);
+        for formulation in [Formulation::Robots, Formulation::TeamFlow] {
+            let p = MilpParams {
+                lp_iteration_limit: Some(1),
+                formulation,
+                ..MilpParams::default()
+            };
+            let d = MilpPlanner::new(&s, &p).solve(&s.starts, &b).unwrap();
+            assert!(
+                d.hit_lp_iteration_limit,
+                "{formulation:?}: the budget did not fire"
+            );
+            assert!(!d.hit_time_limit, "{formulation:?}");
+            assert!(d.lp_iterations >= 1, "{formulation:?}: {}", d.lp_iterations);
+            assert!(
+                d.objective <= warm + 1e-9,
+                "{formulation:?}: {} vs the warm start's {warm}",
+                d.objective
+            );
+        }
+        // a larger budget does more work (and is counted)
+        let p = MilpParams {
+            lp_iteration_limit: Some(400),
+            ..MilpParams::default()
+        };
+        let d = MilpPlanner::new(&s, &p).solve(&s.starts, &b).unwrap();
+        assert!(d.lp_iterations >= 400 || !d.hit_lp_iteration_limit, "{d:?}");
+    }
+
+    #[test]
+    fn a_budget_limited_run_is_identical_across_thread_counts() {
+        // every solve stops at its LP budget, none at the clock: results.json is
+        // byte-identical whatever the thread count (the time limit could not
+        // promise this; the budget can)
+        let y = "name: t\nseed: 3\ngraph: museum\nrobots: {count: 3}\nhorizon: 12\nfailure: {predeployment: 0.2, in_execution: 0.05}\nalgorithm: {milp: {lp_iteration_limit: 150, replan_every: 2}}\nevaluation: {runs: 40}\n";
+        let exp = config::load_text("t.yaml", y, ".".as_ref(), "t", &[]).unwrap();
+        let run = |threads| {
+            let opts = RunOptions {
+                threads: Some(threads),
+                ..RunOptions::default()
+            };
+            let r = runner::run(&exp, &opts, &()).unwrap();
+            let stats = r.timings[0].planner.clone().expect("milp stats");
+            (rmures::report::results_json(&exp, &r), stats)
+        };
+        let (one, stats) = run(1);
+        let (two, _) = run(2);
+        assert_eq!(one, two, "1 vs 2 threads differ");
+        assert!(
+            stats["milp_lp_iteration_limit_hits"].as_u64().unwrap() > 0,
+            "{stats}"
+        );
+        assert_eq!(stats["milp_time_limit_hits"].as_u64(), Some(0), "{stats}");
     }
 
     #[test]
@@ -251,6 +315,22 @@ mod with_solver {
     }
 
     #[test]
+    fn a_zero_lp_budget_is_refused_and_null_removes_it() {
+        let y = |b: &str| {
+            format!("graph: museum\nrobots: {{count: 2}}\nalgorithm: {{milp: {{lp_iteration_limit: {b}}}}}\n")
+        };
+        let e = config::load_text("t.yaml", &y("0"), ".".as_ref(), "t", &[]).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("lp_iteration_limit must be positive"),
+            "{e}"
+        );
+        let exp = config::load_text("t.yaml", &y("null"), ".".as_ref(), "t", &[]).unwrap();
+        let resolved = serde_yaml::to_string(&exp.cells[0].raw.algorithm).unwrap();
+        assert!(resolved.contains("lp_iteration_limit: null"), "{resolved}");
+    }
+
+    #[test]
     fn decisions_are_deterministic() {
         let s = scenario("graph: office\nrobots: {count: 3}\nalgorithm: random_walk\n");
         let mut b = s.target.start.clone();
@@ -301,10 +381,14 @@ fn milp_decision_time() {
                     std::env::var("MILP_FORMULATION").map_or(true, |v| v == format!("{f:?}"))
                 })
             {
+                // the docs' table: how far each encoding closes in 5 s,
+                // with no LP budget
                 let p = MilpParams {
                     warm_start,
                     node_limit,
                     formulation,
+                    lp_iteration_limit: None,
+                    time_limit: 5.0,
                     ..MilpParams::default()
                 };
                 let planner = MilpPlanner::new(&s, &p);

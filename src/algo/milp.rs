@@ -35,10 +35,15 @@
 //! planners`). The objective is minimised as minus the discounted captured
 //! mass (a column fixed at 1 carries the constant), so the relative gap is
 //! Asfora's, relative to what the plan catches.
-//! Solves are single-threaded with a fixed seed and a node limit (a
-//! deterministic bound); the time limit is only a safety net, and hitting it
-//! is logged and counted (timings.json), because a time-limited incumbent
-//! depends on the machine. Each solve's incumbent is seeded with FHPE's
+//! Solves are single-threaded with a fixed seed and stop at deterministic
+//! limits: the relative gap, a node limit and an LP-iteration budget
+//! (`lp_iteration_limit`, enforced by a HiGHS callback), so a rerun gives
+//! byte-identical results on any machine and under any load. At HiGHS's
+//! defaults the root node's cut rounds and sub-MIP heuristics run for
+//! seconds before the first branching, so the node limit alone never binds
+//! and a wall-clock limit would decide every plan; the time limit is now only
+//! a safety net, and hitting it is logged once and counted (timings.json),
+//! because a time-limited incumbent depends on the machine. Each solve's incumbent is seeded with FHPE's
 //! sequential-allocation plan from the same belief (`warm_start`), so a
 //! stopped solve still returns a plan at least that good under the MILP's
 //! objective. Decisions ignore failures, so cells differing only in their
@@ -72,7 +77,17 @@ pub struct MilpParams {
     /// Branch-and-bound node limit per solve (deterministic; default 500).
     #[serde(default = "default_nodes")]
     pub node_limit: u32,
-    /// Wall-clock limit per solve in seconds (a safety net; default 5).
+    /// LP-iteration budget per solve (deterministic; default 500): HiGHS
+    /// is interrupted at its next limit check once the solve, its cut
+    /// rounds and its heuristics have used this many simplex iterations.
+    /// Single-threaded iteration counts do not depend on the machine, so,
+    /// unlike the time limit, this stop keeps results bit-for-bit.
+    /// `null` removes it.
+    #[serde(default = "default_lp_iterations")]
+    pub lp_iteration_limit: Option<u64>,
+    /// Wall-clock limit per solve in seconds (a safety net; default 60).
+    /// A solve stopped by it depends on the machine: it is logged and
+    /// counted in timings.json.
     #[serde(default = "default_time")]
     pub time_limit: f64,
     /// Seed each solve's incumbent with FHPE's sequential-allocation plan
@@ -127,7 +142,10 @@ fn default_nodes() -> u32 {
     500
 }
 fn default_time() -> f64 {
-    5.0
+    60.0
+}
+fn default_lp_iterations() -> Option<u64> {
+    Some(500)
 }
 
 impl Default for MilpParams {
@@ -137,6 +155,7 @@ impl Default for MilpParams {
             discount: default_discount(),
             gap: default_gap(),
             node_limit: default_nodes(),
+            lp_iteration_limit: default_lp_iterations(),
             time_limit: default_time(),
             warm_start: default_warm_start(),
             replan_every: default_replan_every(),
@@ -187,6 +206,11 @@ impl Algorithm for MilpAlgorithm {
         if p.time_limit.is_nan() || p.time_limit <= 0.0 {
             return Err("algorithm.milp.time_limit must be positive".into());
         }
+        if p.lp_iteration_limit == Some(0) {
+            return Err(
+                "algorithm.milp.lp_iteration_limit must be positive (or null for none)".into(),
+            );
+        }
         Ok(())
     }
     fn prepare(&self, s: &Scenario, ctx: &PrepareContext) -> anyhow::Result<Prepared> {
@@ -226,6 +250,8 @@ pub struct MilpPlanner {
 struct SolveStats {
     solves: AtomicU64,
     time_limit_hits: AtomicU64,
+    lp_iteration_limit_hits: AtomicU64,
+    lp_iterations: AtomicU64,
     failures: AtomicU64,
     /// The largest gap, as f64 bits (gaps are non-negative, so bit order is value order).
     max_gap_bits: AtomicU64,
@@ -259,6 +285,11 @@ impl MilpPlanner {
                     if d.hit_time_limit {
                         st.time_limit_hits.fetch_add(1, Ordering::Relaxed);
                     }
+                    if d.hit_lp_iteration_limit {
+                        st.lp_iteration_limit_hits.fetch_add(1, Ordering::Relaxed);
+                    }
+                    st.lp_iterations
+                        .fetch_add(d.lp_iterations, Ordering::Relaxed);
                     st.max_gap_bits
                         .fetch_max(d.gap.max(0.0).to_bits(), Ordering::Relaxed);
                     d.walks
@@ -297,6 +328,10 @@ pub struct MilpDecision {
     pub walks: Vec<Vec<NodeId>>,
     /// Did the solve stop at its time limit (so its plan depends on the machine)?
     pub hit_time_limit: bool,
+    /// Did the solve stop at its LP-iteration budget (a deterministic stop)?
+    pub hit_lp_iteration_limit: bool,
+    /// The simplex iterations the solve used (its cut rounds and heuristics included).
+    pub lp_iterations: u64,
 }
 
 impl HistoryPlanner for MilpPlanner {
@@ -320,6 +355,8 @@ impl HistoryPlanner for MilpPlanner {
         Some(serde_json::json!({
             "milp_solves": st.solves.load(Ordering::Relaxed),
             "milp_time_limit_hits": st.time_limit_hits.load(Ordering::Relaxed),
+            "milp_lp_iteration_limit_hits": st.lp_iteration_limit_hits.load(Ordering::Relaxed),
+            "milp_lp_iterations": st.lp_iterations.load(Ordering::Relaxed),
             "milp_failed_solves": st.failures.load(Ordering::Relaxed),
             "milp_max_gap": f64::from_bits(st.max_gap_bits.load(Ordering::Relaxed)),
         }))
@@ -663,21 +700,24 @@ pub fn solve(
             tracing::warn!("milp: HiGHS refused the warm start ({e:?}); solving without it");
         }
     }
-    let solved = model.solve();
+    let mut budget = lp_budget::Budget::new(p.lp_iteration_limit);
+    let solved = budget.solve(model);
     let status = solved.status();
     match status {
         HighsModelStatus::Optimal
         | HighsModelStatus::ReachedIterationLimit
         | HighsModelStatus::ReachedTimeLimit
         | HighsModelStatus::ReachedSolutionLimit
+        | HighsModelStatus::ReachedInterrupt
         | HighsModelStatus::Unknown => {}
         other => return Err(format!("HiGHS returned {other:?}")),
     }
+    let hit_lp_iteration_limit = status == HighsModelStatus::ReachedInterrupt && budget.hit();
+    if status == HighsModelStatus::ReachedInterrupt && !hit_lp_iteration_limit {
+        return Err("HiGHS was interrupted by something other than the LP-iteration budget".into());
+    }
     if status == HighsModelStatus::ReachedTimeLimit {
-        tracing::warn!(
-            "milp: a solve hit its time limit ({} s); its incumbent depends on the machine",
-            p.time_limit
-        );
+        warn_time_limit_once(p.time_limit);
     }
     if solved.primal_solution_status() != highs::HighsSolutionStatus::Feasible {
         return Err("HiGHS found no feasible plan".into());
@@ -707,7 +747,110 @@ pub fn solve(
         objective,
         walks,
         hit_time_limit: status == HighsModelStatus::ReachedTimeLimit,
+        hit_lp_iteration_limit,
+        lp_iterations: budget.lp_iterations(),
     })
+}
+
+/// One warning per process: every later hit is only counted (timings.json's
+/// `milp_time_limit_hits`), so a long run does not flood the terminal.
+#[cfg(feature = "milp")]
+fn warn_time_limit_once(seconds: f64) {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        tracing::warn!(
+            "milp: a solve hit its time limit ({seconds} s), so its incumbent depends on the \
+             machine and the run is not reproducible; later hits are counted in timings.json \
+             (milp_time_limit_hits). Raise time_limit or lower lp_iteration_limit."
+        )
+    });
+}
+
+/// The deterministic LP-iteration budget: a HiGHS MIP-interrupt callback
+/// that stops the solve once its simplex iterations reach the limit. HiGHS
+/// calls it at its own limit checks (between root cut rounds, between
+/// nodes), so the stop point is a function of the model alone when the
+/// solve is single-threaded.
+#[cfg(feature = "milp")]
+mod lp_budget {
+    use highs::{Model, SolvedModel};
+    use highs_sys::{HighsCallbackDataIn, HighsCallbackDataOut};
+    use std::os::raw::{c_char, c_int, c_void};
+
+    /// The limit, whether it fired, and the iterations seen at the last check.
+    pub struct Budget {
+        limit: Option<i64>,
+        hit: bool,
+        seen: i64,
+    }
+
+    impl Budget {
+        pub fn new(limit: Option<u64>) -> Self {
+            Budget {
+                limit: limit.map(|n| i64::try_from(n).unwrap_or(i64::MAX)),
+                hit: false,
+                seen: 0,
+            }
+        }
+
+        /// The solve's simplex iterations at HiGHS's last limit check.
+        pub fn lp_iterations(&self) -> u64 {
+            self.seen.max(0) as u64
+        }
+
+        /// Did the budget stop the solve?
+        pub fn hit(&self) -> bool {
+            self.hit
+        }
+
+        /// Solve `model` under the budget.
+        pub fn solve(&mut self, mut model: Model) -> SolvedModel {
+            {
+                let ptr = model.as_mut_ptr();
+                // SAFETY: `self` outlives the solve below (the callback is only
+                // called from inside it, on this thread, as threads = 1), and
+                // the callback only reads HiGHS's output struct and writes the
+                // interrupt flag of its input struct, both valid during the call.
+                unsafe {
+                    highs_sys::Highs_setCallback(
+                        ptr,
+                        Some(on_mip_check),
+                        (self as *mut Budget).cast::<c_void>(),
+                    );
+                    highs_sys::Highs_startCallback(ptr, highs_sys::kHighsCallbackMipInterrupt);
+                }
+            }
+            model.solve()
+        }
+    }
+
+    unsafe extern "C" fn on_mip_check(
+        kind: c_int,
+        _message: *const c_char,
+        out: *const HighsCallbackDataOut,
+        input: *mut HighsCallbackDataIn,
+        user: *mut c_void,
+    ) {
+        if kind != highs_sys::kHighsCallbackMipInterrupt
+            || out.is_null()
+            || input.is_null()
+            || user.is_null()
+        {
+            return;
+        }
+        // SAFETY: `user` is the `Budget` registered in `Budget::solve`, alive
+        // and not otherwise borrowed during the solve; HiGHS passes valid structs.
+        unsafe {
+            let budget = &mut *user.cast::<Budget>();
+            budget.seen = (*out).mip_total_lp_iterations;
+            if let Some(limit) = budget.limit {
+                if budget.seen >= limit {
+                    (*input).user_interrupt = 1;
+                    budget.hit = true;
+                }
+            }
+        }
+    }
 }
 
 /// Without the `milp` feature there is no solver.

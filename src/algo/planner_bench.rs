@@ -78,43 +78,50 @@ pub fn report(robots: usize) -> anyhow::Result<String> {
 }
 
 /// Time per MILP decision along the first steps of an episode without
-/// failures (the settings of experiments/table2_milp.yaml, every step
-/// solved), for both encodings of the model.
+/// failures (the tables' settings, experiments/table2_milp.yaml, every step
+/// solved), for both encodings of the model and two LP-iteration budgets
+/// (the tables' 500 and a 6x larger one).
 fn milp_report(s: &crate::model::Scenario, out: &mut String) {
     use super::milp::{Formulation, MilpParams, MilpPlanner};
     use super::planner::belief;
-    for formulation in [Formulation::Robots, Formulation::TeamFlow] {
-        let p = MilpParams {
-            node_limit: 50,
-            time_limit: 2.0,
-            formulation,
-            ..MilpParams::default()
-        };
-        let planner = MilpPlanner::new(s, &p);
-        let mut history = vec![s.starts.clone()];
-        let (mut times, mut hits, mut gaps) = (Vec::new(), 0, Vec::new());
-        for _ in 0..10 {
-            let b = belief::from_history(s, &history);
-            let t = Instant::now();
-            let Ok(d) = planner.solve(history.last().expect("non-empty"), &b) else {
-                let _ = writeln!(out, "\n[milp]\n  a solve failed");
-                return;
+    for budget in [500, 3000] {
+        for formulation in [Formulation::Robots, Formulation::TeamFlow] {
+            let p = MilpParams {
+                node_limit: 50,
+                lp_iteration_limit: Some(budget),
+                formulation,
+                ..MilpParams::default()
             };
-            times.push(t.elapsed().as_secs_f64());
-            hits += usize::from(d.hit_time_limit);
-            gaps.push(d.gap);
-            history.push(d.next);
+            let planner = MilpPlanner::new(s, &p);
+            let mut history = vec![s.starts.clone()];
+            let (mut times, mut iters, mut gaps) = (Vec::new(), Vec::new(), Vec::new());
+            let (mut budget_hits, mut time_hits) = (0, 0);
+            for _ in 0..10 {
+                let b = belief::from_history(s, &history);
+                let t = Instant::now();
+                let Ok(d) = planner.solve(history.last().expect("non-empty"), &b) else {
+                    let _ = writeln!(out, "\n[milp]\n  a solve failed");
+                    return;
+                };
+                times.push(t.elapsed().as_secs_f64());
+                iters.push(d.lp_iterations as f64);
+                budget_hits += usize::from(d.hit_lp_iteration_limit);
+                time_hits += usize::from(d.hit_time_limit);
+                gaps.push(d.gap);
+                history.push(d.next);
+            }
+            let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+            let max = times.iter().cloned().fold(0.0, f64::max);
+            let _ = writeln!(
+                out,
+                "\n[milp {formulation:?}, h = 5, warm start, node limit 50, LP budget {budget}, no failures]\n  {:.3} s per team decision (mean of the first {} steps, max {:.3} s), {:.0} LP iterations; {budget_hits} stopped by the budget, {time_hits} by the time limit; gaps (relative to the captured mass) {:.4}-{:.4}",
+                mean(&times),
+                times.len(),
+                max,
+                mean(&iters),
+                gaps.iter().cloned().fold(f64::INFINITY, f64::min),
+                gaps.iter().cloned().fold(0.0, f64::max)
+            );
         }
-        let mean = times.iter().sum::<f64>() / times.len() as f64;
-        let max = times.iter().cloned().fold(0.0, f64::max);
-        let _ = writeln!(
-            out,
-            "\n[milp {formulation:?}, h = 5, warm start, node limit 50, time limit 2 s, no failures]\n  {:.2} s per team decision (mean of the first {} steps, max {:.2} s); {hits} stopped at the time limit; gaps (relative to the captured mass) {:.4}-{:.4}",
-            mean,
-            times.len(),
-            max,
-            gaps.iter().cloned().fold(f64::INFINITY, f64::min),
-            gaps.iter().cloned().fold(0.0, f64::max)
-        );
     }
 }
