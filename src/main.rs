@@ -91,6 +91,11 @@ enum Command {
         /// if those plans were optimal.
         #[arg(long, value_name = "RESULTS")]
         floor: Option<PathBuf>,
+        /// Write the tables into this markdown file instead of printing them,
+        /// between its `<!-- rmures compare: begin -->` and
+        /// `<!-- rmures compare: end -->` lines (e.g. docs/results.md).
+        #[arg(long, value_name = "FILE")]
+        into: Option<PathBuf>,
     },
     /// Measure speed and print figures: the engine (Monte Carlo and exact
     /// evaluation on MUSEUM), the planners, and learner training.
@@ -258,8 +263,19 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             }
             Ok(())
         }
-        Command::Compare { results, floor } => {
-            print!("{}", rmures::paper::compare(&results, floor.as_deref())?);
+        Command::Compare {
+            results,
+            floor,
+            into,
+        } => {
+            let tables = rmures::paper::compare(&results, floor.as_deref())?;
+            match into {
+                Some(f) => {
+                    rmures::paper::write_into(&f, &tables)?;
+                    eprintln!("wrote the tables into {}", f.display());
+                }
+                None => print!("{tables}"),
+            }
             Ok(())
         }
         Command::Bench {
