@@ -4,8 +4,10 @@
 # deterministic closed-loop planner, so each cell also gets an exact RS from
 # one rollout per alive set (2^N rollouts of t_max decisions, memoised).
 # Solver settings: FHPE's plan as the warm start, at most 50 branch-and-bound
-# nodes or 2 s per solve (time-limited solves are counted in timings.json),
-# and replanning every theta = h = 5 steps (Asfora's cheap variant), which
+# nodes and 500 LP iterations per solve (deterministic stops, so reruns are
+# bit-for-bit on any machine; the 60 s time limit is a safety net, and its
+# hits are counted in timings.json), the `team_flow` encoding, and
+# replanning every theta = h = 5 steps (Asfora's cheap variant), which
 # makes the 2^N alive-set rollouts affordable; the decisions do not depend on
 # rho, so each row of three cells solves once.
 # Needs the HiGHS build:  . scripts/milp-env.sh && cargo run --release --features milp -- run experiments/table2_milp.yaml

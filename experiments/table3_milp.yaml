@@ -2,15 +2,15 @@
 # functioning robot fails independently at every step with probability rho
 # (no pre-deployment failure). Paper protocol otherwise (depot start, target
 # uniform away from the depot's neighbourhood, random walk, t_max = 2n, 1000
-# Monte Carlo runs). Solver settings as experiments/table3_milp_schedule_n5.yaml.
+# Monte Carlo runs). Solver settings as experiments/table2_milp.yaml (a
+# deterministic budget of 500 LP iterations per solve, about 0.1 s).
 #
-# Not run here: every episode has its own failure history, so the MILP's
-# memo hardly helps. Each episode needs about one solve per 5 steps until
-# capture or the whole team's failure (6-10 solves), i.e. some 8,000 solves
-# of about 2 s per cell: 4-5 CPU-hours per cell, 80 for the table.
-# Needs the HiGHS build; one graph and N at a time, e.g.
+# Every episode has its own failure history, so the MILP's memo helps only
+# along the shared no-failure prefix: 1,400-6,700 solves per (graph, N), i.e.
+# 2-15 min on one core; the 18 cells took 44 CPU-minutes.
+# Needs the HiGHS build; one graph and N per job (two jobs at a time on two
+# cores), e.g.
 #   . scripts/milp-env.sh && cargo run --release --features milp -- run experiments/table3_milp.yaml --set 'sweep.graph=[office]' --set 'sweep.robots.count=[3]' --out docs/results/planners/table3_planners_milp_office_n3
-# A cheaper look: `--set evaluation.runs=100` (standard error of RS about 0.03).
 name: table3_milp
 seed: 1
 graph: museum

@@ -5,8 +5,8 @@
 # the depot's neighbourhood, random walk, t_max = 2n, 1000 Monte Carlo runs;
 # a schedule has 4! = 24 failure histories, and the MILP's decisions are
 # memoised by history). Solver settings as experiments/table2_milp.yaml.
-# Needs the HiGHS build:
-#   . scripts/milp-env.sh && cargo run --release --features milp -- run experiments/table3_milp_schedule_n4.yaml --out docs/results/planners/table3_planners_schedule_n4_milp
+# Needs the HiGHS build; one graph per job (two at a time on two cores):
+#   . scripts/milp-env.sh && cargo run --release --features milp -- run experiments/table3_milp_schedule_n4.yaml --set 'sweep.graph=[museum]' --out docs/results/planners/table3_planners_schedule_n4_milp_museum
 name: table3_milp_schedule_n4
 seed: 1
 graph: museum

@@ -24,9 +24,11 @@ algorithm:
     discount: 0.98
     gap: 0.01
     node_limit: 50
-    time_limit: 2.0
+    lp_iteration_limit: 500
+    time_limit: 60.0
     warm_start: true
     replan_every: 5
+    formulation: team_flow
 evaluation:
   runs: 1000
 sweep:

@@ -26,7 +26,8 @@ algorithm:
     discount: 0.98
     gap: 0.01
     node_limit: 50
-    time_limit: 2.0
+    lp_iteration_limit: 500
+    time_limit: 60.0
     warm_start: true
     replan_every: 5
     formulation: team_flow
@@ -41,3 +42,13 @@ sweep:
     - 11
     - 20
     - 33
+  - schedule:
+    - 3
+    - 7
+    - 13
+    - 21
+  - schedule:
+    - 2
+    - 6
+    - 9
+    - 16

@@ -1,17 +1,22 @@
-# Resolved by rmures 0.1.0 from experiments/table3_milp.yaml (defaults written out, --set applied).
+# Resolved by rmures 0.1.0 from experiments/table3_milp_schedule_n5.yaml (defaults written out, --set applied).
 # Rerun with: rmures run <this file>
-name: table3_milp
+name: table3_milp_schedule_n5
 seed: 1
 graph: museum
 robots:
-  count: 3
+  count: 5
 target:
   motion: random_walk
   start: uniform_excluding_depot_neighbourhood
   count: 1
 failure:
   predeployment: 0.0
-  in_execution: 0.04
+  in_execution:
+    schedule:
+    - 5
+    - 11
+    - 20
+    - 33
   failed_robots: withdraw
 capture: node
 horizon: 2n
@@ -21,18 +26,29 @@ algorithm:
     discount: 0.98
     gap: 0.01
     node_limit: 50
-    time_limit: 2.0
+    lp_iteration_limit: 500
+    time_limit: 60.0
     warm_start: true
     replan_every: 5
     formulation: team_flow
 evaluation:
-  runs: 100
+  runs: 1000
 sweep:
   graph:
-  - office
-  robots.count:
-  - 3
+  - museum
   failure.in_execution:
-  - 0.04
-  - 0.06
-  - 0.08
+  - schedule:
+    - 5
+    - 11
+    - 20
+    - 33
+  - schedule:
+    - 3
+    - 7
+    - 13
+    - 21
+  - schedule:
+    - 2
+    - 6
+    - 9
+    - 16
