@@ -198,11 +198,13 @@ mod with_solver {
                 })
             });
             for (h, warm_start, formulation) in settings {
+                // solved to the gap: no LP budget (the formulation is under test)
                 let p = MilpParams {
                     horizon: h,
                     gap: 1e-4,
                     warm_start,
                     formulation,
+                    lp_iteration_limit: None,
                     ..MilpParams::default()
                 };
                 let d = MilpPlanner::new(&s, &p).solve(&s.starts, &b).unwrap();
