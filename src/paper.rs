@@ -507,26 +507,31 @@ pub fn write_into(file: &Path, text: &str) -> anyhow::Result<()> {
             begin + 1
         );
     }
+    // keep the file's line ending and whether it ends with one
+    let eol = if doc.contains("\r\n") { "\r\n" } else { "\n" };
     let lines: Vec<&str> = doc.lines().collect();
-    let mut out = String::with_capacity(doc.len() + text.len());
-    for l in &lines[..=begin] {
-        out.push_str(l);
-        out.push('\n');
-    }
-    out.push('\n');
-    out.push_str(text.trim());
-    out.push_str("\n\n");
-    for l in &lines[end..] {
-        out.push_str(l);
-        out.push('\n');
+    let mut out: Vec<&str> = lines[..=begin].to_vec();
+    out.push("");
+    out.extend(text.trim().lines());
+    out.push("");
+    out.extend(&lines[end..]);
+    let mut out = out.join(eol);
+    if doc.ends_with('\n') {
+        out.push_str(eol);
     }
     let name = file
         .file_name()
         .map_or("doc".into(), |n| n.to_string_lossy().into_owned());
     let tmp = file.with_file_name(format!(".{name}.partial"));
-    std::fs::write(&tmp, out).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, file).with_context(|| format!("cannot write {}", file.display()))?;
-    Ok(())
+    let written = std::fs::write(&tmp, out)
+        .with_context(|| format!("cannot write {}", tmp.display()))
+        .and_then(|()| {
+            std::fs::rename(&tmp, file).with_context(|| format!("cannot write {}", file.display()))
+        });
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
 }
 
 #[cfg(test)]
@@ -612,6 +617,22 @@ mod tests {
             std::fs::read_to_string(&f).unwrap(),
             format!("a\n{BLOCK_BEGIN}\nb\n")
         );
+        // so are duplicated and reversed markers
+        let dup = format!("{BLOCK_BEGIN}\n{BLOCK_END}\n{BLOCK_BEGIN}\n");
+        std::fs::write(&f, &dup).unwrap();
+        let e = write_into(&f, "x").unwrap_err().to_string();
+        assert!(e.contains("lines 1, 3"), "{e}");
+        std::fs::write(&f, format!("{BLOCK_END}\n{BLOCK_BEGIN}\n")).unwrap();
+        let e = write_into(&f, "x").unwrap_err().to_string();
+        assert!(e.contains("comes before"), "{e}");
+        // CRLF files stay CRLF, and a file without a final newline gets none
+        std::fs::write(&f, format!("t\r\n  {BLOCK_BEGIN} \r\nold\r\n{BLOCK_END}")).unwrap();
+        write_into(&f, "a\nb").unwrap();
+        assert_eq!(
+            std::fs::read_to_string(&f).unwrap(),
+            format!("t\r\n  {BLOCK_BEGIN} \r\n\r\na\r\nb\r\n\r\n{BLOCK_END}")
+        );
+        assert!(!dir.join(".doc.md.partial").exists());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

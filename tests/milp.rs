@@ -145,13 +145,28 @@ mod with_solver {
                 d.objective
             );
         }
-        // a larger budget does more work (and is counted)
-        let p = MilpParams {
-            lp_iteration_limit: Some(400),
-            ..MilpParams::default()
+        // a budget beyond the first check's count buys more work, and it is counted
+        let solve = |limit| {
+            let p = MilpParams {
+                lp_iteration_limit: Some(limit),
+                ..MilpParams::default()
+            };
+            MilpPlanner::new(&s, &p).solve(&s.starts, &b).unwrap()
         };
-        let d = MilpPlanner::new(&s, &p).solve(&s.starts, &b).unwrap();
-        assert!(d.lp_iterations >= 400 || !d.hit_lp_iteration_limit, "{d:?}");
+        let first = solve(1);
+        let more = solve(first.lp_iterations + 2000);
+        assert!(
+            more.lp_iterations > first.lp_iterations,
+            "{} vs {}",
+            more.lp_iterations,
+            first.lp_iterations
+        );
+        assert!(
+            more.gap <= first.gap + 1e-12,
+            "{} vs {}",
+            more.gap,
+            first.gap
+        );
     }
 
     #[test]
@@ -171,11 +186,15 @@ mod with_solver {
             (rmures::report::results_json(&exp, &r), stats)
         };
         let (one, stats) = run(1);
-        let (two, _) = run(2);
+        let (two, stats2) = run(2);
         assert_eq!(one, two, "1 vs 2 threads differ");
-        assert!(
-            stats["milp_lp_iteration_limit_hits"].as_u64().unwrap() > 0,
-            "{stats}"
+        assert_eq!(stats, stats2, "the solver's counts differ");
+        let solves = stats["milp_solves"].as_u64().unwrap();
+        assert!(solves > 0, "{stats}");
+        assert_eq!(
+            stats["milp_lp_iteration_limit_hits"].as_u64(),
+            Some(solves),
+            "every solve must stop at its budget: {stats}"
         );
         assert_eq!(stats["milp_time_limit_hits"].as_u64(), Some(0), "{stats}");
     }

@@ -38,7 +38,7 @@
 //! Solves are single-threaded with a fixed seed and stop at deterministic
 //! limits: the relative gap, a node limit and an LP-iteration budget
 //! (`lp_iteration_limit`, enforced by a HiGHS callback), so a rerun gives
-//! byte-identical results on any machine and under any load. At HiGHS's
+//! byte-identical results whatever the load and thread count. At HiGHS's
 //! defaults the root node's cut rounds and sub-MIP heuristics run for
 //! seconds before the first branching, so the node limit alone never binds
 //! and a wall-clock limit would decide every plan; the time limit is now only
@@ -701,7 +701,7 @@ pub fn solve(
         }
     }
     let mut budget = lp_budget::Budget::new(p.lp_iteration_limit);
-    let solved = budget.solve(model);
+    let solved = budget.solve(model)?;
     let status = solved.status();
     match status {
         HighsModelStatus::Optimal
@@ -793,7 +793,7 @@ mod lp_budget {
             }
         }
 
-        /// The solve's simplex iterations at HiGHS's last limit check.
+        /// The solve's simplex iterations (its heuristics' and sub-MIPs' included).
         pub fn lp_iterations(&self) -> u64 {
             self.seen.max(0) as u64
         }
@@ -803,24 +803,37 @@ mod lp_budget {
             self.hit
         }
 
-        /// Solve `model` under the budget.
-        pub fn solve(&mut self, mut model: Model) -> SolvedModel {
-            {
-                let ptr = model.as_mut_ptr();
-                // SAFETY: `self` outlives the solve below (the callback is only
-                // called from inside it, on this thread, as threads = 1), and
-                // the callback only reads HiGHS's output struct and writes the
-                // interrupt flag of its input struct, both valid during the call.
-                unsafe {
-                    highs_sys::Highs_setCallback(
-                        ptr,
-                        Some(on_mip_check),
-                        (self as *mut Budget).cast::<c_void>(),
-                    );
-                    highs_sys::Highs_startCallback(ptr, highs_sys::kHighsCallbackMipInterrupt);
-                }
+        /// Solve `model` under the budget. The callback is registered for
+        /// the solve only: it is removed before the model is returned, so no
+        /// later use of the model can reach this `Budget` through HiGHS.
+        pub fn solve(&mut self, mut model: Model) -> Result<SolvedModel, String> {
+            let ptr = model.as_mut_ptr();
+            // SAFETY: `ptr` is the live HiGHS instance owned by `model`. The
+            // pointer handed to HiGHS is to `self`, which is mutably borrowed
+            // (so neither moved nor read elsewhere) until this function
+            // returns, and the callback is unregistered before that; the
+            // callback runs only inside `model.solve()`, on this thread
+            // (threads = 1; HiGHS never calls it from sub-MIPs).
+            let ok = unsafe {
+                highs_sys::Highs_setCallback(
+                    ptr,
+                    Some(on_mip_check),
+                    (self as *mut Budget).cast::<c_void>(),
+                ) == highs_sys::kHighsStatusOk
+                    && highs_sys::Highs_startCallback(ptr, highs_sys::kHighsCallbackMipInterrupt)
+                        == highs_sys::kHighsStatusOk
+            };
+            if !ok {
+                return Err("HiGHS refused the LP-iteration budget's callback".into());
             }
-            model.solve()
+            let mut solved = model.solve();
+            // SAFETY: as above; a null callback and data unregister it.
+            unsafe {
+                highs_sys::Highs_setCallback(solved.as_mut_ptr(), None, std::ptr::null_mut());
+            }
+            // HiGHS's own count covers any iterations after the last check
+            self.seen = self.seen.max(solved.simplex_iteration_count());
+            Ok(solved)
         }
     }
 
