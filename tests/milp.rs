@@ -80,23 +80,27 @@ mod with_solver {
         out
     }
 
-    /// FHPE's plan from the team's start (the MILP's warm start).
-    fn fhpe_walks(s: &Scenario, b: &[f64]) -> Vec<Vec<NodeId>> {
+    /// MUSEUM with 5 robots at the depot (far too big to solve in a moment),
+    /// the belief there, and the objective of the MILP's warm start (FHPE's
+    /// plan) under it.
+    fn museum5_at_the_depot() -> (Scenario, Vec<f64>, f64) {
         use rmures::algo::fhpe::{FhpeParams, FhpePlanner};
+        let s = scenario("graph: museum\nrobots: {count: 5}\nalgorithm: random_walk\n");
+        let b = belief::from_history(&s, std::slice::from_ref(&s.starts));
         let p = FhpeParams {
             horizon: 5,
             discount: 0.98,
         };
-        FhpePlanner::new(s, &p).walks(b, &s.starts)
+        let fhpe = FhpePlanner::new(&s, &p).walks(&b, &s.starts);
+        let warm = objective(&s, &b, &fhpe, 0.98);
+        (s, b, warm)
     }
 
     #[test]
     fn a_solve_stopped_at_once_keeps_the_warm_start() {
         // far too little time to solve MUSEUM with 5 robots: the plan is then
         // the warm start (FHPE's) or better, never worse and never missing
-        let s = scenario("graph: museum\nrobots: {count: 5}\nalgorithm: random_walk\n");
-        let b = belief::from_history(&s, std::slice::from_ref(&s.starts));
-        let warm = objective(&s, &b, &fhpe_walks(&s, &b), 0.98);
+        let (s, b, warm) = museum5_at_the_depot();
         for formulation in [Formulation::Robots, Formulation::TeamFlow] {
             let p = MilpParams {
                 time_limit: 1e-3,
@@ -123,9 +127,7 @@ mod with_solver {
         // a budget of 1 simplex iteration fires at HiGHS's first limit check:
         // the stop is the budget's (not the clock's) and the plan is the warm
         // start or better
-        let s = scenario("graph: museum\nrobots: {count: 5}\nalgorithm: random_walk\n");
-        let b = belief::from_history(&s, std::slice::from_ref(&s.starts));
-        let warm = objective(&s, &b, &fhpe_walks(&s, &b), 0.98);
+        let (s, b, warm) = museum5_at_the_depot();
         for formulation in [Formulation::Robots, Formulation::TeamFlow] {
             let p = MilpParams {
                 lp_iteration_limit: Some(1),

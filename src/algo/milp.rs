@@ -777,7 +777,7 @@ mod lp_budget {
     use highs_sys::{HighsCallbackDataIn, HighsCallbackDataOut};
     use std::os::raw::{c_char, c_int, c_void};
 
-    /// The limit, whether it fired, and the iterations seen at the last check.
+    /// The limit, whether it fired, and the solve's simplex iterations so far.
     pub struct Budget {
         limit: Option<i64>,
         hit: bool,
