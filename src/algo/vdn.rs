@@ -1183,12 +1183,19 @@ mod tests {
             let mut probe = tr.nets.clone();
             for (j, &a) in grad.iter().enumerate() {
                 let p0 = tr.nets[r].params()[j];
-                let fd = derivative(p0, fd_step(&tr.nets[r], j, &xr), |v| {
+                let h = fd_step(&tr.nets[r], j, &xr);
+                let fd = derivative(p0, h, |v| {
                     probe[r].params_mut()[j] = v;
                     dense_loss(&probe, &tr.rec, mixer, &p, n, &y)
                 });
                 probe[r].params_mut()[j] = p0;
-                prop_assert!(rel_err(a, fd) < 1e-5, "robot {r} param {j}: {a} vs fd {fd}");
+                // relative error, or for a tiny derivative the stencil's own
+                // rounding error (about eps |loss| / h, with a factor 100 to spare)
+                let rounding = 100.0 * f64::EPSILON * base.abs() / h;
+                prop_assert!(
+                    rel_err(a, fd) < 1e-5 || (a - fd).abs() <= rounding,
+                    "robot {r} param {j}: {a} vs fd {fd} (loss {base}, step {h})"
+                );
             }
         }
         Ok(())
