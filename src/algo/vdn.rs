@@ -1033,7 +1033,7 @@ mod tests {
     use crate::graph::Graph;
     use crate::label::Label;
     use crate::model::{FailedRobots, TargetModel};
-    use crate::nn::mlp::tests::{clear_kinks, derivative, fd_step, rel_err};
+    use crate::nn::mlp::tests::{clear_kinks, derivative, fd_agrees, fd_step, rel_err};
     use proptest::prelude::*;
     use rand_core::SeedableRng;
     use std::sync::Arc;
@@ -1189,11 +1189,8 @@ mod tests {
                     dense_loss(&probe, &tr.rec, mixer, &p, n, &y)
                 });
                 probe[r].params_mut()[j] = p0;
-                // relative error, or for a tiny derivative the stencil's own
-                // rounding error (about eps |loss| / h, with a factor 100 to spare)
-                let rounding = 100.0 * f64::EPSILON * base.abs() / h;
                 prop_assert!(
-                    rel_err(a, fd) < 1e-5 || (a - fd).abs() <= rounding,
+                    fd_agrees(a, fd, base, h),
                     "robot {r} param {j}: {a} vs fd {fd} (loss {base}, step {h})"
                 );
             }

@@ -111,7 +111,7 @@ fn log_sum_exp(q: &[f64], weights: &mut [f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nn::mlp::tests::{clear_kinks, derivative, fd_step, rel_err};
+    use crate::nn::mlp::tests::{clear_kinks, derivative, fd_agrees, fd_step};
     use crate::nn::Mlp;
     use proptest::prelude::*;
     use rand_chacha::ChaCha8Rng;
@@ -229,18 +229,20 @@ mod tests {
         for mixer in BOTH {
             let targets = episode.targets(&nets, mixer);
             let analytic = episode.gradients(&nets, mixer, &targets);
+            let value = episode.loss(&nets, mixer, &targets);
             let mut probe = nets.clone();
             for (r, grad) in analytic.iter().enumerate() {
                 let xs: Vec<&[f64]> = episode.inputs[r].iter().map(Vec::as_slice).collect();
                 for (j, &a) in grad.iter().enumerate() {
                     let p = nets[r].params()[j];
-                    let fd = derivative(p, fd_step(&nets[r], j, &xs), |v| {
+                    let h = fd_step(&nets[r], j, &xs);
+                    let fd = derivative(p, h, |v| {
                         probe[r].params_mut()[j] = v;
                         episode.loss(&probe, mixer, &targets)
                     });
                     probe[r].params_mut()[j] = p;
                     prop_assert!(
-                        rel_err(a, fd) < 1e-5,
+                        fd_agrees(a, fd, value, h),
                         "{mixer:?} robot {r} param {j}: {a} vs fd {fd}"
                     );
                 }

@@ -506,6 +506,15 @@ pub(crate) mod tests {
         (a - b).abs() / a.abs().max(b.abs()).max(1e-6)
     }
 
+    /// Does the `analytic` derivative agree with the finite difference `fd`
+    /// (step `h`) of a function whose value is about `value`? Within a
+    /// relative 1e-5, or, for a tiny derivative, within the stencil's own
+    /// rounding error (about `eps |value| / h`, with a factor 100 to spare).
+    pub(crate) fn fd_agrees(analytic: f64, fd: f64, value: f64, h: f64) -> bool {
+        rel_err(analytic, fd) < 1e-5
+            || (analytic - fd).abs() <= 100.0 * f64::EPSILON * value.abs() / h
+    }
+
     /// Step for parameter `i` of `net` over `inputs`: [`FD_STEP`], divided by
     /// `max(1, max |x_j|)` for a `W1` entry of input column `j`, so that the
     /// stencil (which reaches `2h`) moves no pre-activation by more than
@@ -559,19 +568,21 @@ pub(crate) mod tests {
         net.backward_sparse(&nonzeros(&x), &cache, go, &mut g_sparse);
 
         let mut probe = net.clone();
+        let value = objective(&net, &x, go);
         for (i, (&dense, &sparse)) in g_dense.iter().zip(&g_sparse).enumerate() {
             let p = net.params()[i];
-            let fd = derivative(p, fd_step(&net, i, &[x.as_slice()]), |v| {
+            let h = fd_step(&net, i, &[x.as_slice()]);
+            let fd = derivative(p, h, |v| {
                 probe.params_mut()[i] = v;
                 objective(&probe, &x, go)
             });
             probe.params_mut()[i] = p;
             prop_assert!(
-                rel_err(dense, fd) < 1e-5,
+                fd_agrees(dense, fd, value, h),
                 "dense param {i}: {dense} vs fd {fd}"
             );
             prop_assert!(
-                rel_err(sparse, fd) < 1e-5,
+                fd_agrees(sparse, fd, value, h),
                 "sparse param {i}: {sparse} vs fd {fd}"
             );
         }
