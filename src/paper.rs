@@ -475,9 +475,10 @@ pub const BLOCK_END: &str = "<!-- rmures compare: end -->";
 pub fn write_into(file: &Path, text: &str) -> anyhow::Result<()> {
     let doc =
         std::fs::read_to_string(file).with_context(|| format!("cannot read {}", file.display()))?;
+    let lines: Vec<&str> = doc.lines().collect();
     let line_of = |marker: &str| {
-        let hits: Vec<usize> = doc
-            .lines()
+        let hits: Vec<usize> = lines
+            .iter()
             .enumerate()
             .filter(|(_, l)| l.trim() == marker)
             .map(|(i, _)| i)
@@ -509,7 +510,6 @@ pub fn write_into(file: &Path, text: &str) -> anyhow::Result<()> {
     }
     // keep the file's line ending and whether it ends with one
     let eol = if doc.contains("\r\n") { "\r\n" } else { "\n" };
-    let lines: Vec<&str> = doc.lines().collect();
     let mut out: Vec<&str> = lines[..=begin].to_vec();
     out.push("");
     out.extend(text.trim().lines());

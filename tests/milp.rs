@@ -128,13 +128,17 @@ mod with_solver {
         // the stop is the budget's (not the clock's) and the plan is the warm
         // start or better
         let (s, b, warm) = museum5_at_the_depot();
-        for formulation in [Formulation::Robots, Formulation::TeamFlow] {
+        let solve = |limit, formulation| {
             let p = MilpParams {
-                lp_iteration_limit: Some(1),
+                lp_iteration_limit: Some(limit),
                 formulation,
                 ..MilpParams::default()
             };
-            let d = MilpPlanner::new(&s, &p).solve(&s.starts, &b).unwrap();
+            MilpPlanner::new(&s, &p).solve(&s.starts, &b).unwrap()
+        };
+        let mut first = None;
+        for formulation in [Formulation::Robots, Formulation::TeamFlow] {
+            let d = solve(1, formulation);
             assert!(
                 d.hit_lp_iteration_limit,
                 "{formulation:?}: the budget did not fire"
@@ -146,17 +150,11 @@ mod with_solver {
                 "{formulation:?}: {} vs the warm start's {warm}",
                 d.objective
             );
+            first = Some(d);
         }
         // a budget beyond the first check's count buys more work, and it is counted
-        let solve = |limit| {
-            let p = MilpParams {
-                lp_iteration_limit: Some(limit),
-                ..MilpParams::default()
-            };
-            MilpPlanner::new(&s, &p).solve(&s.starts, &b).unwrap()
-        };
-        let first = solve(1);
-        let more = solve(first.lp_iterations + 2000);
+        let first = first.expect("the team-flow solve");
+        let more = solve(first.lp_iterations + 2000, Formulation::TeamFlow);
         assert!(
             more.lp_iterations > first.lp_iterations,
             "{} vs {}",

@@ -712,11 +712,12 @@ pub fn solve(
         | HighsModelStatus::Unknown => {}
         other => return Err(format!("HiGHS returned {other:?}")),
     }
-    let hit_lp_iteration_limit = status == HighsModelStatus::ReachedInterrupt && budget.hit();
-    if status == HighsModelStatus::ReachedInterrupt && !hit_lp_iteration_limit {
+    let hit_lp_iteration_limit = status == HighsModelStatus::ReachedInterrupt;
+    if hit_lp_iteration_limit && !budget.hit() {
         return Err("HiGHS was interrupted by something other than the LP-iteration budget".into());
     }
-    if status == HighsModelStatus::ReachedTimeLimit {
+    let hit_time_limit = status == HighsModelStatus::ReachedTimeLimit;
+    if hit_time_limit {
         warn_time_limit_once(p.time_limit);
     }
     if solved.primal_solution_status() != highs::HighsSolutionStatus::Feasible {
@@ -746,7 +747,7 @@ pub fn solve(
         captured,
         objective,
         walks,
-        hit_time_limit: status == HighsModelStatus::ReachedTimeLimit,
+        hit_time_limit,
         hit_lp_iteration_limit,
         lp_iterations: budget.lp_iterations(),
     })
