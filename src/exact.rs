@@ -19,9 +19,9 @@
 //! number caught is `K` times one target's capture probability (each target's
 //! marginal is the single-target problem; captures do not interact).
 
-use crate::algo::ControllerFactory;
 use crate::graph::NodeId;
-use crate::model::{CaptureRule, ExecFailures, Motion, Scenario};
+use crate::model::{CaptureRule, ExecFailures, Scenario};
+use crate::policy::ControllerFactory;
 use rayon::prelude::*;
 use std::collections::HashMap;
 
@@ -334,16 +334,9 @@ fn evaluate_forced(
                         next_mass[v] += mu * p;
                     }
                 };
-                match &s.target.motion {
-                    Motion::ReactiveAdversarial => {
-                        Motion::adversarial_choices(g, u, &robots, &mut choices);
-                        let p = 1.0 / choices.len() as f64;
-                        for &v in &choices {
-                            push(v, p);
-                        }
-                    }
-                    motion => motion.for_each_successor(g, u, &mut push),
-                }
+                s.target
+                    .motion
+                    .for_each_move(g, u, &robots, &mut choices, &mut push);
             }
             std::mem::swap(&mut state.mass, &mut next_mass);
             caught += zero_caught(state, sensors, &mut |r| at(r, t));

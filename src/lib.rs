@@ -11,7 +11,8 @@
 //! - [`model`]: the compiled world of one cell ([`model::Scenario`]);
 //! - [`sim`] and [`montecarlo`]: episodes and their parallel evaluation;
 //! - [`exact`]: exact evaluation of fixed paths;
-//! - [`algo`]: the [`algo::Algorithm`] trait and the searchers;
+//! - [`policy`]: what the engine runs (fixed paths or a controller);
+//! - [`algo`]: the [`algo::Algorithm`] trait, the registry and the searchers;
 //! - [`nn`]: small MLPs with hand-written backprop, mixers, optimizers;
 //! - [`runner`] and [`report`]: running an experiment and writing its files.
 //!
@@ -45,7 +46,9 @@ pub mod model;
 pub mod montecarlo;
 pub mod nn;
 pub mod paper;
+pub mod policy;
 pub mod report;
 pub mod rng;
 pub mod runner;
 pub mod sim;
+pub mod tagged;

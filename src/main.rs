@@ -44,13 +44,13 @@ enum Command {
         #[command(flatten)]
         args: RunArgs,
     },
-    /// Evaluate trained v2dn/vdn weights (a run's `cellNNN-weights.json`) on another experiment.
+    /// Evaluate a learner's trained weights (a run's `cellNNN-weights.json`) on another experiment.
     ///
     /// The experiment's algorithm is replaced by the weights' greedy paths, so
     /// a policy trained under one failure model can be scored under another
     /// (same graph and team size). Writes the same files as `run`.
     Eval {
-        /// The weights file written by a v2dn or vdn cell.
+        /// The weights file written by a learner's cell (v2dn, vdn, ...).
         policy: PathBuf,
         /// The experiment YAML file to evaluate it on.
         file: PathBuf,
@@ -235,10 +235,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             write_and_print(&args, &exp, &output, &exp.name)
         }
         Command::Eval { policy, file, args } => {
-            let text = std::fs::read_to_string(&policy)
-                .map_err(|e| anyhow::anyhow!("{}: {e}", policy.display()))?;
-            let weights = rmures::algo::vdn::LearnerWeights::from_json(&text)
-                .map_err(|e| anyhow::anyhow!("{}: {e:#}", policy.display()))?;
+            let weights = rmures::algo::LearnerWeights::load(&policy)?;
             let exp = config::load(&file, &args.sets)?;
             let output = runner::eval_weights(&exp, &weights, &args.options(), &())?;
             write_and_print(&args, &exp, &output, &format!("{}-eval", exp.name))
@@ -285,15 +282,15 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             threads,
         } => {
             if matches!(what, BenchWhat::Engine | BenchWhat::All) {
-                print!("{}", rmures::bench::run(runs, threads)?);
+                print!("{}", rmures::bench::engine::run(runs, threads)?);
             }
             if matches!(what, BenchWhat::Planners | BenchWhat::All) {
                 println!();
-                print!("{}", rmures::algo::planner_bench::report(5)?);
+                print!("{}", rmures::bench::planners::report(5)?);
             }
             if matches!(what, BenchWhat::Training | BenchWhat::All) {
                 println!();
-                print!("{}", rmures::algo::vdn::bench_training(epochs)?);
+                print!("{}", rmures::bench::training::report(epochs)?);
             }
             Ok(())
         }

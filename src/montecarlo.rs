@@ -5,8 +5,8 @@
 //! capture times, of their squares, of targets caught), so merging chunks in
 //! any order gives the same bits: results do not depend on the thread count.
 
-use crate::algo::Policy;
 use crate::model::Scenario;
+use crate::policy::Policy;
 use crate::sim::{EpisodeOutcome, IllegalMove, Scratch, Simulator};
 use rayon::prelude::*;
 use serde::Serialize;

@@ -4,11 +4,13 @@
 //! The runner is the library form of `rmures run`; the CLI only adds a
 //! progress bar (through [`RunObserver`]) and writes the files.
 
-use crate::algo::{Artifact, Policy, PrepareContext};
+use crate::algo::{Artifact, LearnerWeights, PrepareContext, Prepared, SharedPlanners};
 use crate::config::{Cell, Experiment};
 use crate::exact::{self, ExactLimits, ExactResult};
+use crate::model::Scenario;
 use crate::model::{CaptureRule, ExecFailures, FailedRobots, Motion};
-use crate::montecarlo::{self, McStats};
+use crate::montecarlo::{self, McStats, Totals};
+use crate::policy::Policy;
 use anyhow::Context as _;
 use serde::Serialize;
 use std::time::Instant;
@@ -164,33 +166,33 @@ pub fn run(
     opts: &RunOptions,
     obs: &dyn RunObserver,
 ) -> anyhow::Result<RunOutput> {
-    let planners = crate::algo::planner::Registry::default();
+    let planners = SharedPlanners::default();
     run_cells(exp, opts, &|cell| run_cell(cell, opts, obs, &planners), obs)
 }
 
-/// Evaluates trained learner weights (`weights.json` of a v2dn/vdn cell) on
-/// every cell of `exp` in place of its algorithm: the weights' greedy paths
-/// under each cell's failure and target model (`rmures eval`).
+/// Evaluates a trained policy (a learner's `weights.json`) on every cell
+/// of `exp` in place of its algorithm: the weights' greedy paths under each
+/// cell's failure and target model (`rmures eval`).
 pub fn eval_weights(
     exp: &Experiment,
-    weights: &crate::algo::vdn::LearnerWeights,
+    weights: &LearnerWeights,
     opts: &RunOptions,
     obs: &dyn RunObserver,
 ) -> anyhow::Result<RunOutput> {
     let each = |cell: &Cell| {
         let t0 = Instant::now();
-        let paths = crate::algo::vdn::greedy_paths_from_weights(weights, &cell.scenario)?;
+        let policy = weights.policy_for(&cell.scenario)?;
         let mut extras = serde_json::Map::new();
-        extras.insert(
-            "greedy_paths".into(),
-            crate::algo::paths_to_json(&cell.scenario, &paths),
-        );
-        extras.insert(
-            "policy".into(),
-            format!("trained {} weights", weights.algorithm).into(),
-        );
-        let prepared = crate::algo::Prepared {
-            policy: Policy::FixedPaths(paths),
+        if let Some(paths) = policy.fixed_paths() {
+            let paths: Vec<Vec<_>> = paths.to_vec();
+            extras.insert(
+                "greedy_paths".into(),
+                crate::policy::paths_to_json(&cell.scenario, &paths),
+            );
+        }
+        extras.insert("policy".into(), weights.describe().into());
+        let prepared = Prepared {
+            policy,
             extras,
             artifacts: Vec::new(),
         };
@@ -244,7 +246,7 @@ pub fn run_cell(
     cell: &Cell,
     opts: &RunOptions,
     obs: &dyn RunObserver,
-    planners: &crate::algo::planner::Registry,
+    planners: &SharedPlanners,
 ) -> anyhow::Result<CellRun> {
     let s = &cell.scenario;
     let raw = &cell.raw;
@@ -266,7 +268,7 @@ pub fn run_cell(
 pub fn evaluate_cell(
     cell: &Cell,
     name: &str,
-    prepared: crate::algo::Prepared,
+    prepared: Prepared,
     prepare_seconds: f64,
     opts: &RunOptions,
     obs: &dyn RunObserver,
@@ -281,24 +283,7 @@ pub fn evaluate_cell(
     // parallel and fill its decision memo, which the Monte Carlo episodes
     // (following the same few trajectories) then reuse
     let t2 = Instant::now();
-    let mut exact_skipped = None;
-    let exact: Option<ExactResult> = if raw.evaluation.exact == Some(false) {
-        exact_skipped = Some("evaluation.exact is false".to_string());
-        None
-    } else {
-        let attempt = match &prepared.policy {
-            Policy::FixedPaths(paths) => exact::evaluate(s, paths, &opts.exact_limits),
-            Policy::Controller(f) => exact::evaluate_controller(s, f.as_ref(), &opts.exact_limits),
-        };
-        match attempt {
-            Ok(e) => Some(e),
-            Err(e) if raw.evaluation.exact.is_none() => {
-                exact_skipped = Some(format!("{}: {e}", name));
-                None
-            }
-            Err(e) => anyhow::bail!("evaluation.exact is true, but {}: {e}", name),
-        }
-    };
+    let (exact, exact_skipped) = exact_figures(cell, name, &prepared.policy, opts)?;
     let exact_seconds = t2.elapsed().as_secs_f64();
 
     let t1 = Instant::now();
@@ -306,23 +291,81 @@ pub fn evaluate_cell(
         obs.episodes_done(n)
     })?;
     let mc_seconds = t1.elapsed().as_secs_f64();
-    let mc = McStats::from_totals(&totals, s.t_max, s.target.count);
-
     tracing::info!(
         cell = cell.index,
         mc_seconds,
         exact_seconds,
-        mean_capture_time = mc.mean_capture_time,
         "cell evaluated"
     );
 
-    let k = s.target.count;
-    let (rho_exec, rho_exec_per_robot, failure_schedule) = match &s.failure.in_execution {
+    let timing = CellTiming {
+        cell: cell.index,
+        prepare_seconds,
+        monte_carlo_seconds: mc_seconds,
+        exact_seconds,
+        robot_steps_per_second: if mc_seconds > 0.0 {
+            totals.robot_steps as f64 / mc_seconds
+        } else {
+            0.0
+        },
+        planner: match &prepared.policy {
+            Policy::Controller(f) => f.stats(),
+            Policy::FixedPaths(_) => None,
+        },
+    };
+    let result = cell_result(cell, name, &totals, exact, exact_skipped, prepared.extras);
+    Ok((result, timing, prepared.artifacts))
+}
+
+/// The exact figures of a policy, or why there are none (`evaluation.exact`:
+/// `false` skips, `true` makes a failure an error, unset skips with a reason).
+fn exact_figures(
+    cell: &Cell,
+    name: &str,
+    policy: &Policy,
+    opts: &RunOptions,
+) -> anyhow::Result<(Option<ExactResult>, Option<String>)> {
+    let s = &cell.scenario;
+    let wanted = cell.raw.evaluation.exact;
+    if wanted == Some(false) {
+        return Ok((None, Some("evaluation.exact is false".to_string())));
+    }
+    let attempt = match policy {
+        Policy::FixedPaths(paths) => exact::evaluate(s, paths, &opts.exact_limits),
+        Policy::Controller(f) => exact::evaluate_controller(s, f.as_ref(), &opts.exact_limits),
+    };
+    match attempt {
+        Ok(e) => Ok((Some(e), None)),
+        Err(e) if wanted.is_none() => Ok((None, Some(format!("{name}: {e}")))),
+        Err(e) => anyhow::bail!("evaluation.exact is true, but {name}: {e}"),
+    }
+}
+
+/// The failure model's figures for results.json: `(rho_exec, rho_exec_per_robot, failure_schedule)`.
+fn exec_figures(s: &Scenario) -> (Option<f64>, Option<Vec<f64>>, Option<Vec<u32>>) {
+    match &s.failure.in_execution {
         ExecFailures::PerStep(p) => (Some(mean(p)), (!uniform(p)).then(|| p.clone()), None),
         ExecFailures::Schedule(sch) => (None, None, Some(sch.clone())),
-    };
+    }
+}
+
+/// The cell's row of results.json.
+fn cell_result(
+    cell: &Cell,
+    name: &str,
+    totals: &Totals,
+    exact: Option<ExactResult>,
+    exact_skipped: Option<String>,
+    extras: serde_json::Map<String, serde_json::Value>,
+) -> CellResult {
+    let s = &cell.scenario;
+    let raw = &cell.raw;
+    let k = s.target.count;
+    let mc = McStats::from_totals(totals, s.t_max, k);
+    let single = exact.as_ref().filter(|_| k == 1);
+    let (rho_exec, rho_exec_per_robot, failure_schedule) = exec_figures(s);
     let pre = &s.failure.predeployment;
-    let result = CellResult {
+    CellResult {
         cell: cell.index,
         sweep: cell
             .assignment
@@ -343,19 +386,13 @@ pub fn evaluate_cell(
         targets: k,
         t_max: s.t_max,
         seed: raw.seed,
-        runs,
+        runs: raw.evaluation.runs,
         mean_capture_time: mc.mean_capture_time,
         ci95_half_width: mc.ci95_half_width,
         resiliency_score: mc.resiliency_score,
         capture_rate: mc.capture_rate,
-        exact_mean_capture_time: exact
-            .as_ref()
-            .filter(|_| k == 1)
-            .map(|e| e.mean_capture_time),
-        exact_resiliency_score: exact
-            .as_ref()
-            .filter(|_| k == 1)
-            .map(|e| e.resiliency_score),
+        exact_mean_capture_time: single.map(|e| e.mean_capture_time),
+        exact_resiliency_score: single.map(|e| e.resiliency_score),
         exact_capture_probability: exact.as_ref().map(|e| e.capture_probability),
         mean_targets_captured: (k > 1).then_some(mc.mean_targets_captured),
         targets_captured_ci95_half_width: if k > 1 {
@@ -366,22 +403,6 @@ pub fn evaluate_cell(
         exact_mean_targets_captured: (k > 1)
             .then(|| exact.as_ref().map(|e| e.mean_targets_captured)),
         exact_skipped,
-        extras: prepared.extras,
-    };
-    let timing = CellTiming {
-        cell: cell.index,
-        prepare_seconds,
-        monte_carlo_seconds: mc_seconds,
-        exact_seconds,
-        robot_steps_per_second: if mc_seconds > 0.0 {
-            totals.robot_steps as f64 / mc_seconds
-        } else {
-            0.0
-        },
-        planner: match &prepared.policy {
-            Policy::Controller(f) => f.stats(),
-            Policy::FixedPaths(_) => None,
-        },
-    };
-    Ok((result, timing, prepared.artifacts))
+        extras,
+    }
 }

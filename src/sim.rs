@@ -16,15 +16,16 @@
 //! episode (target, failure, policy; see [`crate::rng`]), so an episode's
 //! outcome depends only on `(seed, cell, episode index)`.
 //!
+//! The rules of steps 1, 2 and 4 are [`crate::model::World`]'s, which the
+//! learners' training episodes use too; this loop only orders them.
 //! Fixed paths and closed-loop controllers share this one loop through the
 //! [`Mover`] trait; the loop is monomorphised for fixed paths, which is what
 //! makes the Monte Carlo fast.
 
-use crate::algo::{Controller, Policy};
 use crate::graph::{Graph, NodeId};
-use crate::model::target::sample_cdf;
-use crate::model::{CaptureRule, FailureSampler, Motion, Scenario};
-use crate::rng::{below, unit_f64, Purpose, StreamFactory};
+use crate::model::{CaptureRule, FailureSampler, Scenario, World};
+use crate::policy::{Controller, Policy};
+use crate::rng::{Purpose, StreamFactory};
 use rand_chacha::ChaCha8Rng;
 
 /// The outcome of one episode.
@@ -139,17 +140,8 @@ impl Mover for ControllerMover<'_> {
     }
 }
 
-/// Reusable per-thread buffers of the episode loop.
-#[derive(Debug, Default, Clone)]
-pub struct Scratch {
-    pos: Vec<NodeId>,
-    prev: Vec<NodeId>,
-    targets: Vec<NodeId>,
-    prev_targets: Vec<NodeId>,
-    sensors: Vec<NodeId>,
-    robots: Vec<NodeId>,
-    choices: Vec<NodeId>,
-}
+/// Reusable per-thread buffers of the episode loop: the world's state.
+pub type Scratch = World;
 
 /// Runs episodes of one scenario.
 pub struct Simulator<'a> {
@@ -201,91 +193,40 @@ impl<'a> Simulator<'a> {
         &self,
         ep: u64,
         mover: &mut M,
-        sc: &mut Scratch,
+        w: &mut World,
     ) -> Result<EpisodeOutcome, IllegalMove> {
         let s = self.s;
-        let g = &*s.graph;
         let k = s.target.count;
         let mut trng = self.target.get(ep);
         let mut frng = self.failure.get(ep);
 
-        sc.targets.clear();
-        for _ in 0..k {
-            sc.targets
-                .push(sample_cdf(&s.target.start_cdf, unit_f64(&mut trng)));
-        }
-        sc.pos.clear();
-        sc.pos.extend_from_slice(&s.starts);
-        sc.prev.clear();
-        sc.prev.extend_from_slice(&s.starts);
-        sc.sensors.clear();
-        let mut alive = self.failures.deploy(&mut frng, &s.starts, &mut sc.sensors);
+        w.start(s, &mut trng);
+        w.deploy(&self.failures, &mut frng);
         let mut robot_steps = 0u32;
         // t = 0: only the node rule can apply
-        self.capture(0, alive, false, sc);
-        if sc.targets.is_empty() {
+        w.capture(0, false);
+        if w.targets.is_empty() {
             return Ok(EpisodeOutcome {
                 capture_time: 0,
                 captured: k as u32,
                 robot_steps,
             });
         }
-        let mut next_sched = 0usize;
         for t in 1..=s.t_max {
-            if alive == 0 && sc.sensors.is_empty() {
+            if w.nothing_searches() {
                 break;
             }
             // 1. in-execution failures
-            alive = self.failures.strike(
-                t,
-                &mut frng,
-                &mut next_sched,
-                alive,
-                &sc.pos,
-                &mut sc.sensors,
-            );
+            w.strike(t, &self.failures, &mut frng);
             // 2. the target(s) move
-            sc.prev_targets.clear();
-            sc.prev_targets.extend_from_slice(&sc.targets);
-            match &s.target.motion {
-                Motion::RandomWalk => {
-                    for e in sc.targets.iter_mut() {
-                        let nb = g.closed_neighbourhood(*e);
-                        *e = nb[below(&mut trng, nb.len())] as NodeId;
-                    }
-                }
-                Motion::Stationary => {}
-                Motion::Matrix(rows) => {
-                    for e in sc.targets.iter_mut() {
-                        let j = sample_cdf(&s.target.matrix_cdf[*e], unit_f64(&mut trng));
-                        *e = rows[*e][j].0;
-                    }
-                }
-                Motion::ReactiveAdversarial => {
-                    sc.robots.clear();
-                    let mut m = alive;
-                    while m != 0 {
-                        let i = m.trailing_zeros() as usize;
-                        m &= m - 1;
-                        sc.robots.push(sc.pos[i]);
-                    }
-                    for j in 0..sc.targets.len() {
-                        Motion::adversarial_choices(g, sc.targets[j], &sc.robots, &mut sc.choices);
-                        sc.targets[j] = if sc.choices.len() == 1 {
-                            sc.choices[0]
-                        } else {
-                            sc.choices[below(&mut trng, sc.choices.len())]
-                        };
-                    }
-                }
-            }
+            w.move_targets(s, &mut trng);
             // 3. functioning robots move
-            sc.prev.copy_from_slice(&sc.pos);
-            mover.advance(t, alive, &sc.prev, &mut sc.pos)?;
-            robot_steps += alive.count_ones();
+            w.begin_moves();
+            mover.advance(t, w.alive, &w.prev, &mut w.pos)?;
+            robot_steps += w.alive.count_ones();
             // 4. capture
-            self.capture(t, alive, self.swap, sc);
-            if sc.targets.is_empty() {
+            w.capture(t, self.swap);
+            if w.targets.is_empty() {
                 return Ok(EpisodeOutcome {
                     capture_time: t,
                     captured: k as u32,
@@ -295,32 +236,8 @@ impl<'a> Simulator<'a> {
         }
         Ok(EpisodeOutcome {
             capture_time: s.t_max,
-            captured: (k - sc.targets.len()) as u32,
+            captured: (k - w.targets.len()) as u32,
             robot_steps,
         })
-    }
-
-    /// Removes every target caught at this step.
-    #[inline(always)]
-    fn capture(&self, t: u32, alive: u64, swap: bool, sc: &mut Scratch) {
-        let mut j = sc.targets.len();
-        while j > 0 {
-            j -= 1;
-            let e = sc.targets[j];
-            let mut caught = sc.sensors.contains(&e);
-            let mut m = alive;
-            while !caught && m != 0 {
-                let i = m.trailing_zeros() as usize;
-                m &= m - 1;
-                caught = sc.pos[i] == e
-                    || (swap && t > 0 && sc.prev[i] == e && sc.pos[i] == sc.prev_targets[j]);
-            }
-            if caught {
-                sc.targets.swap_remove(j);
-                if swap {
-                    sc.prev_targets.swap_remove(j);
-                }
-            }
-        }
     }
 }

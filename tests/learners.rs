@@ -1,7 +1,7 @@
 //! V2DN / VDN learners: the Fig. 4 crossover via the exact evaluator,
 //! determinism of training, weights round trip, and (ignored) speed.
 
-use rmures::algo::vdn::{greedy_paths_from_weights, LearnerWeights};
+use rmures::algo::LearnerWeights;
 use rmures::config::load_text;
 use rmures::runner::{run, RunOutput};
 
@@ -127,7 +127,7 @@ fn weights_replay_gives_the_greedy_paths() {
         &["failure.predeployment=0.5".parse().unwrap()],
     )
     .unwrap();
-    let paths = greedy_paths_from_weights(&w, &exp.cells[0].scenario).unwrap();
+    let paths = w.greedy_paths(&exp.cells[0].scenario).unwrap();
     let labels: Vec<Vec<serde_json::Value>> = paths
         .iter()
         .map(|p| {
@@ -154,5 +154,5 @@ fn weights_replay_gives_the_greedy_paths() {
 #[test]
 #[ignore]
 fn bench_paper_scale_training() {
-    print!("{}", rmures::algo::vdn::bench_training(30_000).unwrap());
+    print!("{}", rmures::bench::training::report(30_000).unwrap());
 }

@@ -6,7 +6,7 @@ use rmures::config;
 
 #[cfg(feature = "milp")]
 use rmures::{
-    algo::milp::{MilpParams, MilpPlanner},
+    algo::planners::milp::{MilpParams, MilpPlanner},
     graph::NodeId,
     model::Scenario,
 };
@@ -37,8 +37,8 @@ fn without_the_feature_milp_is_refused_with_a_hint() {
 #[cfg(feature = "milp")]
 mod with_solver {
     use super::*;
-    use rmures::algo::milp::Formulation;
-    use rmures::algo::planner::belief;
+    use rmures::algo::planners::belief;
+    use rmures::algo::planners::milp::Formulation;
 
     use rmures::runner::{self, RunOptions};
 
@@ -84,7 +84,7 @@ mod with_solver {
     /// the belief there, and the objective of the MILP's warm start (FHPE's
     /// plan) under it.
     fn museum5_at_the_depot() -> (Scenario, Vec<f64>, f64) {
-        use rmures::algo::fhpe::{FhpeParams, FhpePlanner};
+        use rmures::algo::planners::fhpe::{FhpeParams, FhpePlanner};
         let s = scenario("graph: museum\nrobots: {count: 5}\nalgorithm: random_walk\n");
         let b = belief::from_history(&s, std::slice::from_ref(&s.starts));
         let p = FhpeParams {
@@ -330,7 +330,7 @@ mod with_solver {
         let e = config::load_text("t.yaml", bad, ".".as_ref(), "t", &[]).unwrap_err();
         assert!(
             e.to_string()
-                .contains("replan_every must be in 1..=horizon"),
+                .contains("algorithm.milp.replan_every: must be in 1..=horizon"),
             "{e}"
         );
     }
@@ -343,7 +343,7 @@ mod with_solver {
         let e = config::load_text("t.yaml", &y("0"), ".".as_ref(), "t", &[]).unwrap_err();
         assert!(
             e.to_string()
-                .contains("lp_iteration_limit must be positive"),
+                .contains("algorithm.milp.lp_iteration_limit: must be positive"),
             "{e}"
         );
         let exp = config::load_text("t.yaml", &y("null"), ".".as_ref(), "t", &[]).unwrap();
@@ -369,8 +369,8 @@ mod with_solver {
 #[test]
 #[ignore]
 fn milp_decision_time() {
-    use rmures::algo::milp::Formulation;
-    use rmures::algo::planner::belief;
+    use rmures::algo::planners::belief;
+    use rmures::algo::planners::milp::Formulation;
     let settings: Vec<(bool, u32)> = std::env::var("MILP_SETTINGS")
         .ok()
         .map(|v| {

@@ -6,18 +6,18 @@
 
 use proptest::prelude::*;
 use rand_core::Rng;
-use rmures::algo::dense;
-use rmures::algo::fhpe::{FhpeParams, FhpePlanner};
-use rmures::algo::optimal_paths::{all_walks, optimum, plan_count};
-use rmures::algo::planner::Memoized;
-use rmures::algo::resilient_planner::{plan, ResilientPlannerParams};
-use rmures::algo::ControllerFactory;
+use rmures::algo::planners::dense;
+use rmures::algo::planners::fhpe::{FhpeParams, FhpePlanner};
+use rmures::algo::planners::memo::Memoized;
+use rmures::algo::planners::optimal_paths::{all_walks, optimum, plan_count};
+use rmures::algo::planners::resilient::{plan, ResilientPlannerParams};
 use rmures::exact::{self, ExactLimits};
 use rmures::graph::{Graph, NodeId};
 use rmures::label::Label;
 use rmures::model::{
     CaptureRule, ExecFailures, FailedRobots, FailureModel, Motion, Scenario, TargetModel,
 };
+use rmures::policy::ControllerFactory;
 use rmures::rng::{stream, unit_f64, Purpose};
 use std::sync::Arc;
 
@@ -147,7 +147,7 @@ fn random_instance(seed: u64) -> Scenario {
 }
 
 fn padded(s: &Scenario, mut p: Vec<Vec<NodeId>>) -> Vec<Vec<NodeId>> {
-    rmures::algo::pad_paths(&mut p, s.t_max);
+    rmures::policy::pad_paths(&mut p, s.t_max);
     p
 }
 
@@ -350,7 +350,7 @@ fn fhpe_two_robots_split_two_rooms() {
 #[ignore]
 fn planner_speed() {
     for n in [3, 5] {
-        println!("{}", rmures::algo::planner_bench::report(n).unwrap());
+        println!("{}", rmures::bench::planners::report(n).unwrap());
     }
 }
 
@@ -359,7 +359,9 @@ fn planner_speed() {
 /// on some instances, and identical to it when no robot can fail.
 #[test]
 fn adaptive_planner_improves_on_its_fixed_plan() {
-    use rmures::algo::{AdaptivePlannerAlgorithm, Algorithm, Policy, PrepareContext};
+    use rmures::algo::planners::adaptive::AdaptivePlannerAlgorithm;
+    use rmures::algo::{Algorithm, PrepareContext};
+    use rmures::policy::Policy;
     let ctx = PrepareContext::default();
     let params = ResilientPlannerParams::default();
     let (mut checked, mut better, mut below_best_fixed) = (0, 0, 0);
@@ -411,7 +413,7 @@ fn adaptive_planner_improves_on_its_fixed_plan() {
 struct Replay(Vec<Vec<NodeId>>);
 
 impl ControllerFactory for Replay {
-    fn start(&self, _rng: rand_chacha::ChaCha8Rng) -> Box<dyn rmures::algo::Controller + '_> {
+    fn start(&self, _rng: rand_chacha::ChaCha8Rng) -> Box<dyn rmures::policy::Controller + '_> {
         Box::new(ReplayEpisode(&self.0))
     }
     fn is_deterministic(&self) -> bool {
@@ -421,7 +423,7 @@ impl ControllerFactory for Replay {
 
 struct ReplayEpisode<'a>(&'a [Vec<NodeId>]);
 
-impl rmures::algo::Controller for ReplayEpisode<'_> {
+impl rmures::policy::Controller for ReplayEpisode<'_> {
     fn step(&mut self, t: u32, _positions: &[NodeId], next: &mut [NodeId]) {
         for (n, p) in next.iter_mut().zip(self.0) {
             *n = p[(t as usize).min(p.len() - 1)];

@@ -4,9 +4,10 @@
 //! its closed neighbourhood `N[p]` (or of its open neighbourhood with
 //! `stay: false`), using only its own position.
 
-use super::{Algorithm, Controller, ControllerFactory, Policy, PrepareContext, Prepared};
+use super::{Algorithm, PrepareContext, Prepared};
 use crate::graph::{Graph, NodeId};
 use crate::model::Scenario;
+use crate::policy::{Controller, ControllerFactory, Policy};
 use crate::rng::below;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};

@@ -12,7 +12,6 @@ pub mod graphs;
 pub mod locate;
 pub mod overrides;
 pub mod schema;
-pub mod tagged;
 pub mod validate;
 pub mod values;
 
@@ -134,6 +133,10 @@ pub fn load(path: &Path, sets: &[Override]) -> Result<Experiment, ConfigError> {
 }
 
 /// As [`load`], from text; `dir` is where relative graph paths are looked up.
+///
+/// The steps: parse (stage one), apply `--set`, check the sweep's size,
+/// build and check every cell (stage two, all problems together), name the
+/// experiment.
 pub fn load_text(
     file: &str,
     text: &str,
@@ -143,21 +146,7 @@ pub fn load_text(
 ) -> Result<Experiment, ConfigError> {
     parse_str(file, text)?;
     let mut doc: Value = serde_yaml::from_str(text).map_err(|e| Problem::from_yaml(file, &e))?;
-
-    // --set overrides, then one typed parse of the result
-    let mut problems = Problems::default();
-    for o in sets {
-        if o.key == "sweep" || o.key.starts_with("sweep.") {
-            if let Err(e) = overrides::set_sweep(&mut doc, &o.key, o.value.clone()) {
-                problems.push(Problem::new(file, format!("--set {}: {e}", o.text)));
-            }
-            continue;
-        }
-        if let Err(e) = overrides::set_path(&mut doc, &o.key, o.value.clone()) {
-            problems.push(Problem::new(file, format!("--set {}: {e}", o.text)));
-        }
-    }
-    std::mem::take(&mut problems).finish()?;
+    apply_overrides(file, &mut doc, sets)?;
     let base: RawExperiment = serde_yaml::from_value(doc.clone()).map_err(|e| {
         let names: Vec<&str> = sets.iter().map(|o| o.text.as_str()).collect();
         Problem::new(
@@ -165,9 +154,63 @@ pub fn load_text(
             format!("after --set {}: {}", names.join(" --set "), e),
         )
     })?;
-
-    // sweep cells
     let sweep = base.sweep.0.clone();
+    check_sweep_size(file, text, &sweep)?;
+    if let Value::Mapping(m) = &mut doc {
+        m.remove("sweep");
+    }
+    let mut builder = CellBuilder {
+        file,
+        text,
+        sets,
+        ctx: GraphContext {
+            file: file.to_string(),
+            text: text.to_string(),
+            dir: dir.to_path_buf(),
+        },
+        graphs: HashMap::new(),
+        problems: Problems::default(),
+    };
+    let cells: Vec<Cell> = overrides::cross_product(&sweep)
+        .into_iter()
+        .enumerate()
+        .filter_map(|(index, assignment)| builder.cell(&doc, index, assignment))
+        .collect();
+    builder.problems.finish()?;
+    let mut resolved = base;
+    graphs::absolutize(&mut resolved.graph, &builder.ctx);
+    let name = experiment_name(file, text, resolved.name.as_deref().unwrap_or(stem))?;
+    tracing::debug!(file, cells = cells.len(), "experiment loaded");
+    Ok(Experiment {
+        name,
+        file: file.to_string(),
+        resolved,
+        cells,
+    })
+}
+
+/// Applies the `--set` overrides to the document, in order (every problem at once).
+fn apply_overrides(file: &str, doc: &mut Value, sets: &[Override]) -> Result<(), ConfigError> {
+    let mut problems = Problems::default();
+    for o in sets {
+        let result = if o.key == "sweep" || o.key.starts_with("sweep.") {
+            overrides::set_sweep(doc, &o.key, o.value.clone())
+        } else {
+            overrides::set_path(doc, &o.key, o.value.clone())
+        };
+        if let Err(e) = result {
+            problems.push(Problem::new(file, format!("--set {}: {e}", o.text)));
+        }
+    }
+    problems.finish()
+}
+
+/// Refuses a sweep of more than [`MAX_CELLS`] cells.
+fn check_sweep_size(
+    file: &str,
+    text: &str,
+    sweep: &[(String, Vec<Value>)],
+) -> Result<(), ConfigError> {
     let count: usize = sweep
         .iter()
         .map(|(_, v)| v.len())
@@ -181,44 +224,56 @@ pub fn load_text(
         .at(line_of(text, "sweep"), None)
         .into());
     }
-    if let Value::Mapping(m) = &mut doc {
-        m.remove("sweep");
+    Ok(())
+}
+
+/// The experiment's name, which must be usable as a directory name.
+fn experiment_name(file: &str, text: &str, name: &str) -> Result<String, ConfigError> {
+    if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
+        return Err(Problem::new(
+            file,
+            format!("name `{name}` cannot name an output directory"),
+        )
+        .at(line_of(text, "name"), None)
+        .into());
     }
-    let ctx = GraphContext {
-        file: file.to_string(),
-        text: text.to_string(),
-        dir: dir.to_path_buf(),
-    };
-    let mut graph_cache: HashMap<String, Result<Arc<Graph>, Problem>> = HashMap::new();
-    let mut cells = Vec::new();
-    for (index, assignment) in overrides::cross_product(&sweep).into_iter().enumerate() {
+    Ok(name.to_string())
+}
+
+/// Builds the sweep's cells one by one, collecting every problem with its
+/// location (the file's line, or the sweep entry or `--set` it came from).
+struct CellBuilder<'a> {
+    file: &'a str,
+    text: &'a str,
+    sets: &'a [Override],
+    ctx: GraphContext,
+    graphs: HashMap<String, Result<Arc<Graph>, Problem>>,
+    problems: Problems,
+}
+
+impl CellBuilder<'_> {
+    /// Cell `index` of the sweep, or `None` with its problems recorded.
+    fn cell(
+        &mut self,
+        doc: &Value,
+        index: usize,
+        assignment: Vec<(String, Value)>,
+    ) -> Option<Cell> {
+        let file = self.file;
         let label = overrides::assignment_text(&assignment);
-        let swept = |key: &str| {
-            assignment.iter().any(|(k, _)| {
-                key == k || key.starts_with(&format!("{k}.")) || k.starts_with(&format!("{key}."))
-            })
-        };
-        let note = |key: &str| {
-            if swept(key) {
-                Some(format!("in sweep cell {index} ({label})"))
-            } else {
-                sets.iter()
-                    .find(|o| key.starts_with(&o.key) || o.key.starts_with(key))
-                    .map(|o| format!("value from --set {}", o.text))
-            }
-        };
         let mut cell_doc = doc.clone();
         let mut ok = true;
         for (k, v) in &assignment {
             if let Err(e) = overrides::set_path(&mut cell_doc, k, v.clone()) {
-                problems.push(
-                    Problem::new(file, format!("sweep `{k}`: {e}")).at(sweep_line(text, k), None),
+                self.problems.push(
+                    Problem::new(file, format!("sweep `{k}`: {e}"))
+                        .at(sweep_line(self.text, k), None),
                 );
                 ok = false;
             }
         }
         if !ok {
-            continue;
+            return None;
         }
         let raw: RawExperiment = match serde_yaml::from_value(cell_doc) {
             Ok(r) => r,
@@ -229,32 +284,34 @@ pub fn load_text(
                     .find(|k| e.to_string().starts_with(k))
                     .or(assignment.first().map(|(k, _)| k.as_str()))
                     .unwrap_or("");
-                problems.push(
+                self.problems.push(
                     Problem::new(file, format!("sweep `{key}`: {}", strip(&e)))
-                        .at(sweep_line(text, key), None)
+                        .at(sweep_line(self.text, key), None)
                         .note(format!("in sweep cell {index} ({label})")),
                 );
-                continue;
+                return None;
             }
         };
         let gkey = serde_json::to_string(&raw.graph).unwrap_or_default();
-        let graph = graph_cache
+        let ctx = &self.ctx;
+        let graph = self
+            .graphs
             .entry(gkey)
-            .or_insert_with(|| graphs::resolve(&raw.graph, &ctx).map(Arc::new))
+            .or_insert_with(|| graphs::resolve(&raw.graph, ctx).map(Arc::new))
             .clone();
         let graph = match graph {
             Ok(g) => g,
             Err(p) => {
-                let p = match note("graph") {
+                let p = match self.note(&assignment, index, &label, "graph") {
                     Some(n) if p.file == file => p.note(n),
                     _ => p,
                 };
-                problems.push(p);
-                continue;
+                self.problems.push(p);
+                return None;
             }
         };
         match validate::scenario(&raw, graph) {
-            Ok(scenario) => cells.push(Cell {
+            Ok(scenario) => Some(Cell {
                 index,
                 key: cell_key(&label),
                 assignment,
@@ -263,49 +320,62 @@ pub fn load_text(
             }),
             Err(fps) => {
                 for fp in fps {
-                    let mut path = fp.path.clone();
-                    if path == "algorithm" {
-                        if let Some(tok) = fp.message.split_whitespace().next() {
-                            if tok.starts_with("algorithm.") {
-                                path = tok.trim_end_matches(':').to_string();
-                            }
-                        }
-                    }
-                    let msg = if fp.message.starts_with(path.as_str()) {
-                        fp.message.clone()
-                    } else {
-                        format!("{path}: {}", fp.message)
-                    };
-                    let mut p = Problem::new(file, msg);
-                    match note(&path) {
-                        Some(n) if swept(&path) => p = p.at(sweep_line(text, &path), None).note(n),
-                        Some(n) => p = p.note(n),
-                        None => p = p.at(line_of(text, &path), None),
-                    }
-                    problems.push(p);
+                    let p = self.located(&assignment, index, &label, &fp.path, &fp.message);
+                    self.problems.push(p);
                 }
+                None
             }
         }
     }
-    problems.finish()?;
-    let mut resolved = base;
-    graphs::absolutize(&mut resolved.graph, &ctx);
-    let name = resolved.name.clone().unwrap_or_else(|| stem.to_string());
-    if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
-        return Err(Problem::new(
-            file,
-            format!("name `{name}` cannot name an output directory"),
-        )
-        .at(line_of(text, "name"), None)
-        .into());
+
+    /// True if `key` is (inside) a swept field of this cell.
+    fn swept(assignment: &[(String, Value)], key: &str) -> bool {
+        assignment.iter().any(|(k, _)| {
+            key == k || key.starts_with(&format!("{k}.")) || k.starts_with(&format!("{key}."))
+        })
     }
-    tracing::debug!(file, cells = cells.len(), "experiment loaded");
-    Ok(Experiment {
-        name,
-        file: file.to_string(),
-        resolved,
-        cells,
-    })
+
+    /// Where a value at `key` came from, if not from the file itself.
+    fn note(
+        &self,
+        assignment: &[(String, Value)],
+        index: usize,
+        label: &str,
+        key: &str,
+    ) -> Option<String> {
+        if Self::swept(assignment, key) {
+            Some(format!("in sweep cell {index} ({label})"))
+        } else {
+            self.sets
+                .iter()
+                .find(|o| key.starts_with(&o.key) || o.key.starts_with(key))
+                .map(|o| format!("value from --set {}", o.text))
+        }
+    }
+
+    /// A stage-two problem at `path`, with its line (or its sweep entry or `--set`).
+    fn located(
+        &self,
+        assignment: &[(String, Value)],
+        index: usize,
+        label: &str,
+        path: &str,
+        message: &str,
+    ) -> Problem {
+        let msg = if message.starts_with(path) {
+            message.to_string()
+        } else {
+            format!("{path}: {message}")
+        };
+        let p = Problem::new(self.file, msg);
+        match self.note(assignment, index, label, path) {
+            Some(n) if Self::swept(assignment, path) => {
+                p.at(sweep_line(self.text, path), None).note(n)
+            }
+            Some(n) => p.note(n),
+            None => p.at(line_of(self.text, path), None),
+        }
+    }
 }
 
 fn strip(e: &serde_yaml::Error) -> String {

@@ -7,12 +7,13 @@
 //! edges) are checked in stage two, [`crate::config::validate`].
 //! Defaults live in one place, the `Default` impls below; docs/yaml.md lists them.
 
-use super::tagged::Tagged;
 use super::values::{bounded, Horizon, InExecution, PerRobot};
 use crate::algo::AlgorithmSpec;
 use crate::graph::GraphFile;
 use crate::impl_tagged_deserialize;
 use crate::label::Label;
+use crate::model::{CaptureRule, FailedRobots};
+use crate::tagged::{single_entry, Tagged};
 use serde::de::{self, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::fmt;
@@ -467,18 +468,6 @@ impl Serialize for StartSpec {
     }
 }
 
-/// Serializes `{key: value}`, the map form of a [`Tagged`] enum.
-pub fn single_entry<S: Serializer, V: Serialize + ?Sized>(
-    s: S,
-    key: &str,
-    value: &V,
-) -> Result<S::Ok, S::Error> {
-    use serde::ser::SerializeMap;
-    let mut m = s.serialize_map(Some(1))?;
-    m.serialize_entry(key, value)?;
-    m.end()
-}
-
 /// The failure model.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -492,28 +481,6 @@ pub struct FailureSpec {
     /// What a failed robot does (default `withdraw`).
     #[serde(default)]
     pub failed_robots: FailedRobots,
-}
-
-/// What a failed robot does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum FailedRobots {
-    /// Gone: it detects nothing.
-    #[default]
-    Withdraw,
-    /// Stays where it failed and still detects a target on its node.
-    StationarySensor,
-}
-
-/// When a robot catches the target.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum CaptureRule {
-    /// Same node at the same time (the paper).
-    #[default]
-    Node,
-    /// Same node, or robot and target swapping along an edge (the authors' code).
-    NodeOrSwap,
 }
 
 /// How results are measured.

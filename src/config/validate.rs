@@ -53,14 +53,51 @@ fn node(g: &Graph, l: &Label, path: &str, c: &mut Collect) -> Option<NodeId> {
     v
 }
 
-/// Builds the scenario of one cell, or every problem found.
+/// Builds the scenario of one cell, or every problem found (the
+/// algorithm's parameter checks included).
 pub fn scenario(raw: &RawExperiment, graph: Arc<Graph>) -> Result<Scenario, Vec<FieldProblem>> {
     let g = &*graph;
     let mut c = Collect(Vec::new());
     let n_robots = raw.robots.count;
+    let starts = robot_starts(raw, g, &mut c);
+    let t_max = horizon(raw, g, &mut c);
+    let complete = (starts.len() == n_robots).then_some(&starts[..]);
+    let start = target_start(raw, g, complete, &mut c);
+    let motion = target_motion(raw, g, &mut c);
+    let failure = failure_model(raw, t_max, &mut c);
+    for (path, message) in raw.algorithm.check_params() {
+        c.push(&path, message);
+    }
+    if !c.0.is_empty() {
+        return Err(c.0);
+    }
+    let (Some(start), Some(motion)) = (start, motion) else {
+        return Err(vec![FieldProblem {
+            path: "target".into(),
+            message: "invalid target model".into(),
+        }]);
+    };
+    let s = Scenario {
+        graph: graph.clone(),
+        starts,
+        target: TargetModel::new(start, motion, raw.target.count),
+        failure,
+        capture: raw.capture,
+        t_max,
+    };
+    for (path, message) in raw.algorithm.check_scenario(&s) {
+        c.push(&path, message);
+    }
+    if !c.0.is_empty() {
+        return Err(c.0);
+    }
+    Ok(s)
+}
 
-    // robots
-    let starts: Vec<NodeId> = match &raw.robots.start {
+/// `robots.start`: one node per robot (the graph's depot by default).
+fn robot_starts(raw: &RawExperiment, g: &Graph, c: &mut Collect) -> Vec<NodeId> {
+    let n_robots = raw.robots.count;
+    match &raw.robots.start {
         None => match g.depot() {
             Some(d) => vec![d; n_robots],
             None => {
@@ -68,7 +105,7 @@ pub fn scenario(raw: &RawExperiment, graph: Arc<Graph>) -> Result<Scenario, Vec<
                 Vec::new()
             }
         },
-        Some(StartNodes::All(l)) => node(g, l, "robots.start", &mut c)
+        Some(StartNodes::All(l)) => node(g, l, "robots.start", c)
             .map(|v| vec![v; n_robots])
             .unwrap_or_default(),
         Some(StartNodes::Each(ls)) => {
@@ -77,36 +114,42 @@ pub fn scenario(raw: &RawExperiment, graph: Arc<Graph>) -> Result<Scenario, Vec<
             }
             ls.iter()
                 .enumerate()
-                .filter_map(|(i, l)| node(g, l, &format!("robots.start[{i}]"), &mut c))
+                .filter_map(|(i, l)| node(g, l, &format!("robots.start[{i}]"), c))
                 .collect()
         }
-    };
+    }
+}
 
-    // horizon
-    let t_max = match raw.horizon.resolve(g.num_nodes()) {
+/// `horizon`: `t_max` (1 after a problem, so the other checks can go on).
+fn horizon(raw: &RawExperiment, g: &Graph, c: &mut Collect) -> u32 {
+    match raw.horizon.resolve(g.num_nodes()) {
         Ok(t) => t,
         Err(e) => {
             c.push("horizon", e);
             1
         }
-    };
+    }
+}
 
-    // target start
+/// `target.start`: the start distribution over the nodes (`starts`: the
+/// robots' start nodes, `None` if they have problems of their own).
+fn target_start(
+    raw: &RawExperiment,
+    g: &Graph,
+    starts: Option<&[NodeId]>,
+    c: &mut Collect,
+) -> Option<Vec<f64>> {
     let n = g.num_nodes();
-    let start: Option<Vec<f64>> = match &raw.target.start {
+    match &raw.target.start {
         StartSpec::UniformExcludingDepotNeighbourhood => {
-            if starts.len() == n_robots {
-                let d = start_distribution(g, &starts);
-                if d.is_none() {
-                    c.push("target.start", "uniform_excluding_depot_neighbourhood leaves no node: every node is a start node or next to one; use `uniform` or list nodes");
-                }
-                d
-            } else {
-                None
+            let d = start_distribution(g, starts?);
+            if d.is_none() {
+                c.push("target.start", "uniform_excluding_depot_neighbourhood leaves no node: every node is a start node or next to one; use `uniform` or list nodes");
             }
+            d
         }
         StartSpec::Uniform => Some(vec![1.0 / n as f64; n]),
-        StartSpec::Node(l) => node(g, l, "target.start.node", &mut c).map(|v| {
+        StartSpec::Node(l) => node(g, l, "target.start.node", c).map(|v| {
             let mut p = vec![0.0; n];
             p[v] = 1.0;
             p
@@ -115,7 +158,7 @@ pub fn scenario(raw: &RawExperiment, graph: Arc<Graph>) -> Result<Scenario, Vec<
             let mut p = vec![0.0; n];
             let mut ok = true;
             for (i, l) in ls.iter().enumerate() {
-                match node(g, l, &format!("target.start.uniform_over[{i}]"), &mut c) {
+                match node(g, l, &format!("target.start.uniform_over[{i}]"), c) {
                     Some(v) if p[v] > 0.0 => {
                         c.push(
                             &format!("target.start.uniform_over[{i}]"),
@@ -142,7 +185,7 @@ pub fn scenario(raw: &RawExperiment, graph: Arc<Graph>) -> Result<Scenario, Vec<
                     );
                     ok = false;
                 }
-                match node(g, l, "target.start.weights", &mut c) {
+                match node(g, l, "target.start.weights", c) {
                     Some(v) => p[v] = *x,
                     None => ok = false,
                 }
@@ -154,10 +197,13 @@ pub fn scenario(raw: &RawExperiment, graph: Arc<Graph>) -> Result<Scenario, Vec<
             }
             ok.then_some(p)
         }
-    };
+    }
+}
 
-    // target motion
-    let motion = match &raw.target.motion {
+/// `target.motion`: the compiled motion (a matrix checked against the graph).
+fn target_motion(raw: &RawExperiment, g: &Graph, c: &mut Collect) -> Option<Motion> {
+    let n = g.num_nodes();
+    match &raw.target.motion {
         MotionSpec::RandomWalk => Some(Motion::RandomWalk),
         MotionSpec::Stationary => Some(Motion::Stationary),
         MotionSpec::ReactiveAdversarial => Some(Motion::ReactiveAdversarial),
@@ -166,14 +212,14 @@ pub fn scenario(raw: &RawExperiment, graph: Arc<Graph>) -> Result<Scenario, Vec<
             let mut ok = true;
             for (ul, row) in &rows.0 {
                 let path = format!("target.motion.matrix.{ul}");
-                let Some(u) = node(g, ul, &path, &mut c) else {
+                let Some(u) = node(g, ul, &path, c) else {
                     ok = false;
                     continue;
                 };
                 let mut entries = Vec::new();
                 let mut sum = 0.0;
                 for (vl, p) in &row.0 {
-                    let Some(v) = node(g, vl, &path, &mut c) else {
+                    let Some(v) = node(g, vl, &path, c) else {
                         ok = false;
                         continue;
                     };
@@ -210,9 +256,12 @@ pub fn scenario(raw: &RawExperiment, graph: Arc<Graph>) -> Result<Scenario, Vec<
             }
             ok.then(|| Motion::Matrix(table.into_iter().map(Option::unwrap_or_default).collect()))
         }
-    };
+    }
+}
 
-    // failures
+/// `failure`: per-robot probabilities or the schedule, checked against `t_max`.
+fn failure_model(raw: &RawExperiment, t_max: u32, c: &mut Collect) -> FailureModel {
+    let n_robots = raw.robots.count;
     let predeployment = raw
         .failure
         .predeployment
@@ -238,34 +287,9 @@ pub fn scenario(raw: &RawExperiment, graph: Arc<Graph>) -> Result<Scenario, Vec<
             ExecFailures::Schedule(steps.clone())
         }
     };
-
-    if !c.0.is_empty() {
-        return Err(c.0);
+    FailureModel {
+        predeployment,
+        in_execution,
+        failed_robots: raw.failure.failed_robots,
     }
-    let (Some(start), Some(motion)) = (start, motion) else {
-        return Err(vec![FieldProblem {
-            path: "target".into(),
-            message: "invalid target model".into(),
-        }]);
-    };
-    let s = Scenario {
-        graph: graph.clone(),
-        starts,
-        target: TargetModel::new(start, motion, raw.target.count),
-        failure: FailureModel {
-            predeployment,
-            in_execution,
-            failed_robots: raw.failure.failed_robots,
-        },
-        capture: raw.capture,
-        t_max,
-    };
-    let algo = raw.algorithm.build();
-    if let Err(e) = algo.check(&s) {
-        return Err(vec![FieldProblem {
-            path: "algorithm".into(),
-            message: e,
-        }]);
-    }
-    Ok(s)
 }

@@ -166,7 +166,7 @@ impl Serialize for InExecution {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         match self {
             InExecution::PerStep(p) => p.serialize(s),
-            InExecution::Schedule(steps) => super::schema::single_entry(s, "schedule", steps),
+            InExecution::Schedule(steps) => crate::tagged::single_entry(s, "schedule", steps),
         }
     }
 }

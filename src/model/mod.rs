@@ -6,11 +6,14 @@
 //! It is built and checked from the YAML by [`crate::config::validate`].
 
 mod failure;
+mod rules;
 pub(crate) mod target;
+mod world;
 
-pub use crate::config::schema::{CaptureRule, FailedRobots};
 pub use failure::{ExecFailures, FailureModel, FailureSampler};
+pub use rules::{CaptureRule, FailedRobots};
 pub use target::{start_distribution, Motion, TargetModel};
+pub use world::World;
 
 use crate::graph::{Graph, NodeId};
 use std::sync::Arc;

@@ -1,7 +1,18 @@
 //! Target models: start distributions and motion (random walk, explicit
 //! matrix, stationary, reactive adversarial), compiled to per-node tables.
+//!
+//! The target's rule of motion lives here once: [`Motion::for_each_move`] is
+//! its distribution (the exact and dense evaluators and the planners walk
+//! it) and [`TargetModel::step`] samples it (the simulator and the learners'
+//! training episodes draw from it). A reactive target is uniform over its
+//! adversarial choices; every other target follows its successor table.
 
 use crate::graph::{Graph, NodeId};
+use crate::rng::{below, unit_f64};
+use rand_core::Rng;
+
+/// What a planner's belief assumes of a reactive target (see [`Motion::belief_motion`]).
+static BELIEF_OF_REACTIVE: Motion = Motion::RandomWalk;
 
 /// How the target moves, with per-node tables ready for the hot loops.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,6 +56,42 @@ impl Motion {
             Motion::ReactiveAdversarial => {
                 unreachable!("reactive motion has no fixed successor distribution")
             }
+        }
+    }
+
+    /// The motion a planner's belief propagates: a reactive target is
+    /// modelled as a random walk, since the planner cannot know its rule's
+    /// future inputs; any other motion is itself.
+    pub fn belief_motion(&self) -> &Motion {
+        if self.is_reactive() {
+            &BELIEF_OF_REACTIVE
+        } else {
+            self
+        }
+    }
+
+    /// The target's rule of motion as a distribution: calls `f(u, p)` for
+    /// every next node `u` of a target at `v` with its probability `p > 0`.
+    /// `robots` are the functioning robots' nodes at `t - 1` (read by the
+    /// reactive rule only: uniform over [`Motion::adversarial_choices`]);
+    /// `choices` is scratch.
+    #[inline]
+    pub fn for_each_move(
+        &self,
+        graph: &Graph,
+        v: NodeId,
+        robots: &[NodeId],
+        choices: &mut Vec<NodeId>,
+        mut f: impl FnMut(NodeId, f64),
+    ) {
+        if self.is_reactive() {
+            Motion::adversarial_choices(graph, v, robots, choices);
+            let p = 1.0 / choices.len() as f64;
+            for &u in choices.iter() {
+                f(u, p);
+            }
+        } else {
+            self.for_each_successor(graph, v, f);
         }
     }
 
@@ -104,6 +151,55 @@ impl TargetModel {
             count,
             matrix_cdf,
         }
+    }
+}
+
+impl TargetModel {
+    /// Samples one step of every target in `targets` (in place), in order,
+    /// by the rule of [`Motion::for_each_move`]: a random walk draws one
+    /// uniform index, a matrix row one uniform number, a reactive target one
+    /// index among its adversarial choices when there are several.
+    /// `robots` are the functioning robots' nodes at `t - 1`; `choices` is scratch.
+    #[inline]
+    pub fn step<R: Rng + ?Sized>(
+        &self,
+        graph: &Graph,
+        targets: &mut [NodeId],
+        robots: &[NodeId],
+        choices: &mut Vec<NodeId>,
+        rng: &mut R,
+    ) {
+        match &self.motion {
+            Motion::RandomWalk => {
+                for e in targets.iter_mut() {
+                    let nb = graph.closed_neighbourhood(*e);
+                    *e = nb[below(rng, nb.len())] as NodeId;
+                }
+            }
+            Motion::Stationary => {}
+            Motion::Matrix(rows) => {
+                for e in targets.iter_mut() {
+                    let j = sample_cdf(&self.matrix_cdf[*e], unit_f64(rng));
+                    *e = rows[*e][j].0;
+                }
+            }
+            Motion::ReactiveAdversarial => {
+                for e in targets.iter_mut() {
+                    Motion::adversarial_choices(graph, *e, robots, choices);
+                    *e = if choices.len() == 1 {
+                        choices[0]
+                    } else {
+                        choices[below(rng, choices.len())]
+                    };
+                }
+            }
+        }
+    }
+
+    /// Draws the start node of one target.
+    #[inline]
+    pub fn sample_start<R: Rng + ?Sized>(&self, rng: &mut R) -> NodeId {
+        sample_cdf(&self.start_cdf, unit_f64(rng))
     }
 }
 

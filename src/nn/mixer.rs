@@ -108,6 +108,44 @@ fn log_sum_exp(q: &[f64], weights: &mut [f64]) -> f64 {
     m + rest.ln_1p()
 }
 
+/// The team mixer of a value-decomposition learner: [`Mixer`] with the
+/// log-sum-exp temperature `tau`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TeamMixer {
+    /// VDN: `sum_i Q_i`.
+    Sum,
+    /// V2DN: `tau log sum_i exp(Q_i / tau)`.
+    LogSumExp {
+        /// Temperature `tau > 0` (paper 1).
+        temperature: f64,
+    },
+}
+
+impl TeamMixer {
+    /// `Q_tot` of `q`, writing `dQ_tot/dq_i` into `w` (`scratch` same length).
+    pub fn mix(&self, q: &[f64], w: &mut [f64], scratch: &mut [f64]) -> f64 {
+        match *self {
+            TeamMixer::Sum => Mixer::Sum.mix(q, w),
+            TeamMixer::LogSumExp { temperature } => {
+                if temperature == 1.0 {
+                    return Mixer::LogSumExp.mix(q, w);
+                }
+                for (s, &v) in scratch.iter_mut().zip(q) {
+                    *s = v / temperature;
+                }
+                temperature * Mixer::LogSumExp.mix(scratch, w)
+            }
+        }
+    }
+    /// The temperature (1 for the sum, which has none).
+    pub fn temperature(&self) -> f64 {
+        match *self {
+            TeamMixer::Sum => 1.0,
+            TeamMixer::LogSumExp { temperature } => temperature,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -315,6 +315,90 @@ impl Mlp {
         self.finish(cache)
     }
 
+    /// The single output (`output == 1`) of the pass from the projection
+    /// `z + input_column(j)`, without a cache: the hot path of a learner
+    /// scoring candidate moves. With `pre_out`, the hidden pre-activations
+    /// are appended to it (for [`Mlp::backward_scalar_from_pre`]).
+    ///
+    /// Same value as [`Mlp::forward_from_projection_plus`] to rounding; the
+    /// sum runs `b2 + sum_u w2_u act_u` over the active units in order.
+    #[inline]
+    pub fn scalar_from_projection_plus(
+        &self,
+        z: &[f64],
+        j: usize,
+        pre_out: Option<&mut Vec<f64>>,
+    ) -> f64 {
+        debug_assert_eq!(self.output, 1, "a scalar network");
+        let h = self.hidden;
+        let (w1_end, b1_end, w2_end) = self.offsets();
+        let w1 = self.input_column(j);
+        let b1 = &self.params[w1_end..b1_end];
+        let w2 = &self.params[b1_end..w2_end];
+        let mut acc = self.params[w2_end];
+        match pre_out {
+            None => {
+                for u in 0..h {
+                    let a = z[u] + w1[u] + b1[u];
+                    if a > 0.0 {
+                        acc += a * w2[u];
+                    }
+                }
+            }
+            Some(out) => {
+                for u in 0..h {
+                    let a = z[u] + w1[u] + b1[u];
+                    out.push(a);
+                    if a > 0.0 {
+                        acc += a * w2[u];
+                    }
+                }
+            }
+        }
+        acc
+    }
+
+    /// Backward pass of a scalar network (`output == 1`) from the stored
+    /// pre-activations `pre` of one pass: adds `go * d out / d(b2, W2, b1)`
+    /// into `grad` and writes `d out / d pre * go` into `dpre` (the gradient
+    /// at the first-layer projection, 0 at inactive units), so the caller
+    /// can send it to the input columns ([`Mlp::add_to_input_column`]).
+    #[inline]
+    pub fn backward_scalar_from_pre(
+        &self,
+        pre: &[f64],
+        go: f64,
+        grad: &mut [f64],
+        dpre: &mut [f64],
+    ) {
+        debug_assert_eq!(self.output, 1, "a scalar network");
+        let h = self.hidden;
+        let (w1_end, b1_end, w2_end) = self.offsets();
+        let w2 = &self.params[b1_end..w2_end];
+        grad[w2_end] += go;
+        for u in 0..h {
+            if pre[u] > 0.0 {
+                grad[b1_end + u] += go * pre[u];
+                dpre[u] = go * w2[u];
+            } else {
+                dpre[u] = 0.0;
+            }
+        }
+        for (g, &d) in grad[w1_end..b1_end].iter_mut().zip(dpre.iter()) {
+            *g += d;
+        }
+    }
+
+    /// Adds `v` (length `hidden`) to the gradient of input column `j` of
+    /// `W1` in `grad` (the column a unit input `j` multiplies).
+    #[inline]
+    pub fn add_to_input_column(&self, grad: &mut [f64], j: usize, v: &[f64]) {
+        let h = self.hidden;
+        for (g, &x) in grad[j * h..(j + 1) * h].iter_mut().zip(v) {
+            *g += x;
+        }
+    }
+
     /// Second half of the forward pass: `cache.pre` holds `W1 x` on entry.
     fn finish<'c>(&self, cache: &'c mut MlpCache) -> &'c [f64] {
         let h = self.hidden;

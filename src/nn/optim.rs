@@ -4,8 +4,12 @@
 //! They work on plain `&mut [f64]` so the same code serves any network shape
 //! and the learner stays in charge of how gradients are accumulated.
 
-/// Which update rule an [`Optimizer`] applies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+/// Which update rule an [`Optimizer`] applies (`optimizer: sgd | adam` in
+/// a learner's parameters).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
 pub enum OptimizerKind {
     /// Plain stochastic gradient descent: `p -= lr * g`.
     Sgd,

@@ -423,6 +423,49 @@ fn all_problems_are_reported_at_once() {
     assert_eq!(e.problems.len(), 2, "{e}");
 }
 
+/// Issue 10: an algorithm's parameter problems carry their key path and
+/// line, all of them, in the same error as the scenario's own problems.
+#[test]
+fn parameter_problems_have_key_paths_and_come_with_the_others() {
+    let yaml = GOOD.replace("start: [1, 1]", "start: [1, 9]").replace(
+        "algorithm: {fixed_paths: {paths: [[1, 2, 3], [1, 1, 2]]}}",
+        "algorithm:\n  v2dn:\n    learning_rate: -1\n    epsilon: 2\n    hidden: 0",
+    );
+    let e = err(&yaml);
+    let text = e.to_string();
+    for want in [
+        "algorithm.v2dn.learning_rate: must be > 0, got -1",
+        "algorithm.v2dn.epsilon: must be in [0, 1], got 2",
+        "algorithm.v2dn.hidden: must be at least 1, got 0",
+        "robots.start[1]",
+    ] {
+        assert!(text.contains(want), "missing `{want}` in:\n{text}");
+    }
+    assert_eq!(e.problems.len(), 4, "{text}");
+    let lr = e
+        .problems
+        .iter()
+        .find(|p| p.message.contains("learning_rate"))
+        .unwrap();
+    assert_eq!(lr.line, Some(7), "{text}");
+    // a scenario-dependent check (team size) names the algorithm
+    let big = GOOD
+        .replace("count: 2, start: [1, 1]", "count: 9, start: 1")
+        .replace(
+            "algorithm: {fixed_paths: {paths: [[1, 2, 3], [1, 1, 2]]}}",
+            "algorithm: resilient_planner",
+        )
+        .replace(
+            "predeployment: [0.1, 0.2], in_execution: [0.05, 0.0]",
+            "predeployment: 0.1",
+        );
+    let text = err(&big).to_string();
+    assert!(
+        text.contains("algorithm.resilient_planner: plans with 2^N alive sets"),
+        "{text}"
+    );
+}
+
 #[test]
 fn files_that_are_not_experiments_are_refused_cleanly() {
     let dir = std::env::temp_dir().join(format!("rmures-bad-{}", std::process::id()));

@@ -10,5 +10,6 @@ mod common;
 mod determinism;
 mod docs_examples;
 mod exact_vs_mc;
+mod reproduce;
 mod rules;
 mod sweeps;

@@ -1,0 +1,131 @@
+//! The discounted-history encoding of a robot's own path, through the
+//! [`Mlp`] API: the input of every learner's per-robot network.
+//!
+//! A robot at time `k` sees `s_k = onehot(p_k) + beta s_{k-1}` (its own
+//! positions, discounted); an action is the node it moves to, one-hot in the
+//! second half of the input `[s_k ; onehot(dest)]` (length `2n`). The first
+//! layer is linear, so its history part follows `z_k = beta z_{k-1} +
+//! W1[:, p_k]` and one network output costs `O(hidden)` per candidate move
+//! ([`crate::nn::mlp`]'s module docs). The backward pass sends the gradient
+//! `d_k` at step `k`'s projection to the history columns by the reverse
+//! recursion `U_k = d_k + beta U_{k+1}`, `dW1[:, p_k] += U_k`.
+//!
+//! Ties between moves go to the first maximum in closed-neighbourhood
+//! order (neighbours, then staying), everywhere.
+
+use crate::graph::{Graph, NodeId};
+use crate::nn::Mlp;
+
+/// The encoding of one graph of `n` nodes with history discount `beta`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HistoryEncoder {
+    /// Nodes of the graph (the input has `2n` entries).
+    pub n: usize,
+    /// History discount (paper 0.9).
+    pub beta: f64,
+}
+
+impl HistoryEncoder {
+    /// The input length of a network on this encoding.
+    pub fn input_len(&self) -> usize {
+        2 * self.n
+    }
+    /// Appends the projection of the history `[p0]` (robot at its start) to `z`.
+    #[inline]
+    pub fn start(&self, net: &Mlp, p0: NodeId, z: &mut Vec<f64>) {
+        z.extend_from_slice(net.input_column(p0));
+    }
+    /// The robot moved to `p`: `z = beta z + W1[:, p]`.
+    #[inline]
+    pub fn advance(&self, net: &Mlp, p: NodeId, z: &mut [f64]) {
+        let beta = self.beta;
+        for (zu, &w) in z.iter_mut().zip(net.input_column(p)) {
+            *zu = beta * *zu + w;
+        }
+    }
+    /// The network's output for moving to `dest` from the history
+    /// projection `z`, with the pre-activations appended to `pre_out` if given.
+    #[inline]
+    pub fn value(&self, net: &Mlp, z: &[f64], dest: NodeId, pre_out: Option<&mut Vec<f64>>) -> f64 {
+        net.scalar_from_projection_plus(z, self.n + dest, pre_out)
+    }
+    /// The best move from `p` (first maximum in closed-neighbourhood order) and its value.
+    #[inline]
+    pub fn greedy(&self, net: &Mlp, g: &Graph, p: NodeId, z: &[f64]) -> (NodeId, f64) {
+        let mut best = (p, f64::NEG_INFINITY);
+        for &c in g.closed_neighbourhood(p) {
+            let q = self.value(net, z, c as NodeId, None);
+            if q > best.1 {
+                best = (c as NodeId, q);
+            }
+        }
+        best
+    }
+    /// The history projection of `path[0..]`, recomputed from scratch into `z`.
+    pub fn project_path(&self, net: &Mlp, path: &[NodeId], z: &mut Vec<f64>) {
+        z.clear();
+        self.start(net, path[0], z);
+        for &p in &path[1..] {
+            self.advance(net, p, z);
+        }
+    }
+
+    /// Adds into `grad` the gradient of `sum_k go[k] * out_k` for one robot's
+    /// `l = go.len()` transitions: `pos[k]` is its node at `k` (`k = 0..=l`,
+    /// `pos[k + 1]` the action of transition `k`), `pre[k * hidden..]` the
+    /// pre-activations of transition `k`'s pass. `dscratch` is scratch.
+    pub fn backward(
+        &self,
+        net: &Mlp,
+        pos: &[NodeId],
+        pre: &[f64],
+        go: &[f64],
+        grad: &mut [f64],
+        dscratch: &mut Vec<f64>,
+    ) {
+        let h = net.hidden();
+        let l = go.len();
+        dscratch.clear();
+        dscratch.resize((l + 1) * h, 0.0);
+        let (d_all, acc) = dscratch.split_at_mut(l * h);
+        for k in 0..l {
+            let d = &mut d_all[k * h..(k + 1) * h];
+            net.backward_scalar_from_pre(&pre[k * h..(k + 1) * h], go[k], grad, d);
+            net.add_to_input_column(grad, self.n + pos[k + 1], d);
+        }
+        // history columns: U_k = d_k + beta U_{k+1}; dW1[:, p_k] += U_k
+        for k in (0..l).rev() {
+            let d = &d_all[k * h..(k + 1) * h];
+            for (a, &dk) in acc.iter_mut().zip(d) {
+                *a = dk + self.beta * *a;
+            }
+            net.add_to_input_column(grad, pos[k], acc);
+        }
+    }
+
+    /// Each robot's greedy path from its start node, `t = 0..=t_max` (the
+    /// deterministic policy of per-robot networks on this encoding).
+    pub fn greedy_paths(
+        &self,
+        nets: &[Mlp],
+        g: &Graph,
+        starts: &[NodeId],
+        t_max: u32,
+    ) -> Vec<Vec<NodeId>> {
+        nets.iter()
+            .zip(starts)
+            .map(|(net, &start)| {
+                let mut p = start;
+                let mut path = vec![p];
+                let mut z = Vec::with_capacity(net.hidden());
+                self.start(net, p, &mut z);
+                for _ in 0..t_max {
+                    p = self.greedy(net, g, p, &z).0;
+                    path.push(p);
+                    self.advance(net, p, &mut z);
+                }
+                path
+            })
+            .collect()
+    }
+}

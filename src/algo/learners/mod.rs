@@ -1,0 +1,16 @@
+//! Learned policies and what every learner shares.
+//!
+//! - [`episode`]: the one training-episode collector: it runs the world's
+//!   rules ([`crate::model::World`]) and asks the learner only for moves;
+//! - [`encoder`]: the discounted-history encoding of a robot's own path,
+//!   through the [`crate::nn::Mlp`] API (forward and backward);
+//! - [`weights`]: the trained-policy artefact any learner writes and
+//!   `rmures eval` loads;
+//! - [`training`]: the learning log and curve CSV;
+//! - [`vdn`]: V2DN and VDN (value decomposition, paper Algorithm 1).
+
+pub mod encoder;
+pub mod episode;
+pub mod training;
+pub mod vdn;
+pub mod weights;

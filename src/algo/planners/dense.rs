@@ -1,0 +1,718 @@
+//! A dense, incremental form of the exact evaluator for planners.
+//!
+//! The state is the same as [`crate::exact`]'s with `withdraw` (or with
+//! `stationary_sensor` and pre-deployment failures only, where a sensor
+//! stands on the start node of each robot that is out): for every alive set
+//! `A` (a bit mask over robots) the sub-probability vector
+//! `M_t(A, v) = P(target at v, not caught by t, alive set A)`, stored densely
+//! (`2^N * n` numbers per step). One step is a linear map
+//! `M_t = L_t M_{t-1}` that depends only on the robots' nodes at `t - 1` and
+//! `t`, and `E[T] = sum_{t < t_max} |M_t|`. So the planner keeps the forward
+//! vectors `M_t` and the backward covectors `W_t` (`W_t . M_t` is the
+//! contribution of steps `t..t_max-1`; `W_t = 1 + L_{t+1}^T W_{t+1}`), and
+//! scores a change of one robot's nodes at steps `a..=b` by stepping only
+//! `M_{a-1}` through `a..=b+1` and taking the dot product with `W_{b+1}`.
+//! The figures agree with [`crate::exact::evaluate`] to rounding (tested).
+
+#![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
+
+use crate::graph::{Graph, NodeId};
+use crate::model::{CaptureRule, ExecFailures, Scenario};
+
+/// Most robots the dense evaluator takes (`2^N` states per node).
+pub const MAX_DENSE_ROBOTS: usize = 8;
+
+/// Why the dense evaluator cannot represent a scenario exactly.
+pub fn dense_exact_reason(s: &Scenario) -> Option<String> {
+    if s.num_robots() > MAX_DENSE_ROBOTS {
+        return Some(format!(
+            "{} robots: the planner's evaluator keeps 2^N states per node, N <= {MAX_DENSE_ROBOTS}",
+            s.num_robots()
+        ));
+    }
+    if s.failure.sensors() && s.failure.has_in_execution() {
+        return Some(
+            "stationary sensors with in-execution failures (sensor positions are extra state)"
+                .into(),
+        );
+    }
+    None
+}
+
+/// One step's fixed data and the scratch to apply it.
+pub struct Dense<'a> {
+    /// The scenario.
+    pub s: &'a Scenario,
+    g: &'a Graph,
+    /// Nodes.
+    pub n: usize,
+    /// Robots.
+    pub nr: usize,
+    /// Alive-set states `2^N`.
+    pub ns: usize,
+    exec: Vec<f64>,
+    sched: Vec<bool>,
+    swap: bool,
+    sensors_at_start: bool,
+    reactive: bool,
+    robots: Vec<NodeId>,
+    choices: Vec<NodeId>,
+    // successor table of a non-reactive motion (CSR)
+    succ_start: Vec<usize>,
+    succ_v: Vec<u32>,
+    succ_p: Vec<f64>,
+    /// If set, [`Dense::step`] copies its pre-capture vector here.
+    pub alpha_out: Option<Vec<f64>>,
+}
+
+/// A difference of two state vectors, with the nodes where it may be non-zero.
+#[derive(Clone)]
+pub struct SparseDelta {
+    /// `ns * n` numbers, zero off `supp`.
+    pub data: Vec<f64>,
+    /// Support nodes (for every alive set).
+    pub supp: Vec<NodeId>,
+    mark: Vec<bool>,
+}
+
+impl SparseDelta {
+    /// An all-zero difference.
+    pub fn new(n: usize, ns: usize) -> Self {
+        SparseDelta {
+            data: vec![0.0; n * ns],
+            supp: Vec::new(),
+            mark: vec![false; n],
+        }
+    }
+    /// Back to zero.
+    pub fn clear(&mut self, n: usize, ns: usize) {
+        for &u in &self.supp {
+            for a in 0..ns {
+                self.data[a * n + u] = 0.0;
+            }
+            self.mark[u] = false;
+        }
+        self.supp.clear();
+    }
+    /// Adds `v` to the support.
+    pub fn touch(&mut self, v: NodeId) {
+        if !self.mark[v] {
+            self.mark[v] = true;
+            self.supp.push(v);
+        }
+    }
+    /// A copy of `o`.
+    pub fn copy_from(&mut self, o: &SparseDelta, n: usize, ns: usize) {
+        self.clear(n, ns);
+        for &u in &o.supp {
+            self.touch(u);
+            for a in 0..ns {
+                self.data[a * n + u] = o.data[a * n + u];
+            }
+        }
+    }
+    /// Sum of every entry.
+    pub fn sum(&self, n: usize, ns: usize) -> f64 {
+        let mut acc = 0.0;
+        for a in 0..ns {
+            for &u in &self.supp {
+                acc += self.data[a * n + u];
+            }
+        }
+        acc
+    }
+    /// `w . self`.
+    pub fn dot(&self, w: &[f64], n: usize, ns: usize) -> f64 {
+        let mut acc = 0.0;
+        for a in 0..ns {
+            for &u in &self.supp {
+                acc += self.data[a * n + u] * w[a * n + u];
+            }
+        }
+        acc
+    }
+}
+
+impl<'a> Dense<'a> {
+    /// The evaluator of `s` (treating stationary sensors as `withdraw` when
+    /// in-execution failures make them stateful: see [`dense_exact_reason`]).
+    pub fn new(s: &'a Scenario) -> Self {
+        let nr = s.num_robots();
+        assert!(nr <= MAX_DENSE_ROBOTS);
+        let (exec, sched) = match &s.failure.in_execution {
+            ExecFailures::PerStep(p) => (p.clone(), vec![false; s.t_max as usize + 1]),
+            ExecFailures::Schedule(v) => {
+                let mut b = vec![false; s.t_max as usize + 1];
+                for &t in v {
+                    if (t as usize) < b.len() && t >= 1 {
+                        b[t as usize] = true;
+                    }
+                }
+                (vec![0.0; nr], b)
+            }
+        };
+        let (mut succ_start, mut succ_v, mut succ_p) = (vec![0], Vec::new(), Vec::new());
+        if !s.target.motion.is_reactive() {
+            for u in 0..s.num_nodes() {
+                s.target.motion.for_each_successor(&s.graph, u, |v, p| {
+                    succ_v.push(v as u32);
+                    succ_p.push(p);
+                });
+                succ_start.push(succ_v.len());
+            }
+        }
+        Dense {
+            alpha_out: None,
+            succ_start,
+            succ_v,
+            succ_p,
+            s,
+            g: &s.graph,
+            n: s.num_nodes(),
+            nr,
+            ns: 1 << nr,
+            exec,
+            sched,
+            swap: s.capture == CaptureRule::NodeOrSwap,
+            sensors_at_start: s.failure.sensors() && !s.failure.has_in_execution(),
+            reactive: s.target.motion.is_reactive(),
+            robots: Vec::with_capacity(nr),
+            choices: Vec::new(),
+        }
+    }
+
+    /// Size of one state vector.
+    pub fn len(&self) -> usize {
+        self.ns * self.n
+    }
+
+    /// True if there is no state (never).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// `M_0` (pre-deployment failures and capture at the start nodes).
+    pub fn initial(&self, out: &mut [f64]) {
+        let n = self.n;
+        out.iter_mut().for_each(|x| *x = 0.0);
+        let all = self.ns - 1;
+        out[all * n..(all + 1) * n].copy_from_slice(&self.s.target.start);
+        for (r, &p) in self.s.failure.predeployment.iter().enumerate() {
+            if p > 0.0 {
+                split(out, n, self.ns, r, p);
+            }
+        }
+        let starts = self.s.starts.clone();
+        self.zero(out, &starts);
+    }
+
+    fn zero(&self, m: &mut [f64], pos: &[NodeId]) {
+        let n = self.n;
+        for a in 0..self.ns {
+            let row = &mut m[a * n..(a + 1) * n];
+            if a == 0 && !self.sensors_at_start {
+                continue;
+            }
+            for r in 0..self.nr {
+                if a >> r & 1 == 1 {
+                    row[pos[r]] = 0.0;
+                } else if self.sensors_at_start {
+                    row[self.s.starts[r]] = 0.0;
+                }
+            }
+        }
+    }
+
+    /// `dst = L_t src`: failures at `t`, target move, robots at `pos`, capture.
+    pub fn step(
+        &mut self,
+        t: u32,
+        prev: &[NodeId],
+        pos: &[NodeId],
+        src: &mut [f64],
+        dst: &mut [f64],
+    ) {
+        let n = self.n;
+        // failures (in place on src, which the caller gives as scratch)
+        for r in 0..self.nr {
+            let p = self.exec[r];
+            if p > 0.0 {
+                split(src, n, self.ns, r, p);
+            }
+        }
+        if self.sched[t as usize] {
+            schedule_forward(src, dst, n, self.ns);
+            src.copy_from_slice(dst);
+        }
+        dst.iter_mut().for_each(|x| *x = 0.0);
+        for a in 0..self.ns {
+            let (srow, drow) = (&src[a * n..(a + 1) * n], &mut dst[a * n..(a + 1) * n]);
+            if a == 0 && !self.sensors_at_start {
+                drow.copy_from_slice(srow);
+                continue;
+            }
+            if !self.reactive && !self.swap {
+                for (u, &mu) in srow.iter().enumerate() {
+                    if mu == 0.0 {
+                        continue;
+                    }
+                    let (lo, hi) = (self.succ_start[u], self.succ_start[u + 1]);
+                    for (&v, &p) in self.succ_v[lo..hi].iter().zip(&self.succ_p[lo..hi]) {
+                        drow[v as usize] += mu * p;
+                    }
+                }
+                continue;
+            }
+            self.load_robots(a, prev);
+            for u in 0..n {
+                let mu = srow[u];
+                if mu != 0.0 {
+                    self.for_each_uncaught_move(a, u, prev, pos, |v, p| drow[v] += mu * p);
+                }
+            }
+        }
+        if let Some(a) = self.alpha_out.as_mut() {
+            a.copy_from_slice(dst);
+        }
+        self.zero(dst, pos);
+    }
+
+    /// True if `L_t` depends on the robots' nodes at `t` only (no reactive
+    /// target, no swap rule): then [`SparseDelta`] applies.
+    pub fn local(&self) -> bool {
+        !self.reactive && !self.swap
+    }
+
+    /// `out = Y delta` on the support of `delta` (failures, schedule, motion;
+    /// no capture), for [`Dense::local`] scenarios.
+    pub fn y_sparse(&self, t: u32, delta: &mut SparseDelta, out: &mut SparseDelta) {
+        let n = self.n;
+        let ns = self.ns;
+        for r in 0..self.nr {
+            let p = self.exec[r];
+            if p > 0.0 {
+                for a in 0..ns {
+                    if a >> r & 1 == 1 {
+                        let b = a & !(1 << r);
+                        for &u in &delta.supp {
+                            let x = delta.data[a * n + u];
+                            delta.data[b * n + u] += x * p;
+                            delta.data[a * n + u] = x * (1.0 - p);
+                        }
+                    }
+                }
+            }
+        }
+        if self.sched[t as usize] {
+            let mut tmp = vec![0.0; ns * delta.supp.len()];
+            for a in 0..ns {
+                let k = (a as u64).count_ones();
+                for (j, &u) in delta.supp.iter().enumerate() {
+                    let x = delta.data[a * n + u];
+                    if k == 0 {
+                        tmp[j] += x;
+                        continue;
+                    }
+                    let w = 1.0 / k as f64;
+                    let mut m = a;
+                    while m != 0 {
+                        let r = m.trailing_zeros() as usize;
+                        m &= m - 1;
+                        tmp[(a & !(1 << r)) * delta.supp.len() + j] += x * w;
+                    }
+                }
+            }
+            for a in 0..ns {
+                for (j, &u) in delta.supp.iter().enumerate() {
+                    delta.data[a * n + u] = tmp[a * delta.supp.len() + j];
+                }
+            }
+        }
+        out.clear(n, ns);
+        for &u in &delta.supp {
+            let (lo, hi) = (self.succ_start[u], self.succ_start[u + 1]);
+            for &v in &self.succ_v[lo..hi] {
+                out.touch(v as usize);
+            }
+        }
+        for a in 0..ns {
+            let base = a * n;
+            if a == 0 && !self.sensors_at_start {
+                for &u in &delta.supp {
+                    out.data[base + u] += delta.data[base + u];
+                }
+                continue;
+            }
+            for &u in &delta.supp {
+                let mu = delta.data[base + u];
+                if mu == 0.0 {
+                    continue;
+                }
+                let (lo, hi) = (self.succ_start[u], self.succ_start[u + 1]);
+                for (&v, &p) in self.succ_v[lo..hi].iter().zip(&self.succ_p[lo..hi]) {
+                    out.data[base + v as usize] += mu * p;
+                }
+            }
+        }
+    }
+
+    /// `delta_t` from `y = Y delta_{t-1}` when robot `r` stands at `x`
+    /// instead of `old` at `t` (`pos` holds the new team nodes at `t`,
+    /// `alpha` the old plan's pre-capture vector at `t`).
+    pub fn delta_capture(
+        &self,
+        y: &SparseDelta,
+        r: usize,
+        x: NodeId,
+        old: NodeId,
+        pos: &[NodeId],
+        alpha: &[f64],
+        out: &mut SparseDelta,
+    ) {
+        let n = self.n;
+        out.copy_from(y, n, self.ns);
+        out.touch(x);
+        out.touch(old);
+        for a in 0..self.ns {
+            let base = a * n;
+            if a == 0 && !self.sensors_at_start {
+                continue;
+            }
+            let covered = |v: NodeId| {
+                (0..self.nr).any(|q| {
+                    q != r
+                        && if a >> q & 1 == 1 {
+                            pos[q] == v
+                        } else {
+                            self.sensors_at_start && self.s.starts[q] == v
+                        }
+                })
+            };
+            for q in 0..self.nr {
+                if a >> q & 1 == 1 {
+                    out.data[base + pos[q]] = 0.0;
+                } else if self.sensors_at_start {
+                    out.data[base + self.s.starts[q]] = 0.0;
+                }
+            }
+            if a >> r & 1 == 1 && x != old {
+                if !covered(x) {
+                    out.data[base + x] -= alpha[base + x];
+                }
+                if !covered(old) {
+                    out.data[base + old] += alpha[base + old];
+                }
+            }
+        }
+    }
+
+    /// Puts alive set `a`'s robots, at their nodes `prev`, in `self.robots`
+    /// (what the reactive rule flees).
+    fn load_robots(&mut self, a: usize, prev: &[NodeId]) {
+        self.robots.clear();
+        for r in 0..self.nr {
+            if a >> r & 1 == 1 {
+                self.robots.push(prev[r]);
+            }
+        }
+    }
+
+    /// Calls `f(v, p)` for every target move `u -> v` (probability `p`) that
+    /// alive set `a`'s robots, moving `prev -> pos`, do not catch by a swap;
+    /// `self.robots` must hold that set ([`Self::load_robots`]). The forward
+    /// step and its adjoint both walk the transitions through here.
+    fn for_each_uncaught_move(
+        &mut self,
+        a: usize,
+        u: NodeId,
+        prev: &[NodeId],
+        pos: &[NodeId],
+        mut f: impl FnMut(NodeId, f64),
+    ) {
+        let (swap, nr) = (self.swap, self.nr);
+        self.s
+            .target
+            .motion
+            .for_each_move(self.g, u, &self.robots, &mut self.choices, |v, p| {
+                if !(swap && swapped(a, nr, prev, pos, u, v)) {
+                    f(v, p);
+                }
+            });
+    }
+
+    /// `out = L_t^T w` (the backward step without the `+1`); `w` is scratch.
+    pub fn step_back(
+        &mut self,
+        t: u32,
+        prev: &[NodeId],
+        pos: &[NodeId],
+        w: &mut [f64],
+        out: &mut [f64],
+    ) {
+        let n = self.n;
+        self.zero(w, pos);
+        for a in 0..self.ns {
+            let (wrow, orow) = (&w[a * n..(a + 1) * n], &mut out[a * n..(a + 1) * n]);
+            if a == 0 && !self.sensors_at_start {
+                orow.copy_from_slice(wrow);
+                continue;
+            }
+            if !self.reactive && !self.swap {
+                for (u, o) in orow.iter_mut().enumerate() {
+                    let (lo, hi) = (self.succ_start[u], self.succ_start[u + 1]);
+                    *o = self.succ_v[lo..hi]
+                        .iter()
+                        .zip(&self.succ_p[lo..hi])
+                        .map(|(&v, &p)| wrow[v as usize] * p)
+                        .sum();
+                }
+                continue;
+            }
+            self.load_robots(a, prev);
+            for u in 0..n {
+                let mut acc = 0.0;
+                self.for_each_uncaught_move(a, u, prev, pos, |v, p| acc += wrow[v] * p);
+                orow[u] = acc;
+            }
+        }
+        if self.sched[t as usize] {
+            w.copy_from_slice(out);
+            schedule_back(w, out, n, self.ns);
+        }
+        for r in (0..self.nr).rev() {
+            let p = self.exec[r];
+            if p > 0.0 {
+                split_back(out, n, self.ns, r, p);
+            }
+        }
+    }
+}
+
+#[inline]
+fn swapped(a: usize, nr: usize, prev: &[NodeId], pos: &[NodeId], u: NodeId, v: NodeId) -> bool {
+    // the target moves u -> v while a functioning robot moves v -> u
+    (0..nr).any(|r| a >> r & 1 == 1 && prev[r] == v && pos[r] == u && u != v)
+}
+
+fn split(m: &mut [f64], n: usize, ns: usize, r: usize, p: f64) {
+    for a in 0..ns {
+        if a >> r & 1 == 1 {
+            let b = a & !(1 << r);
+            let (lo, hi) = m.split_at_mut(a * n);
+            let (src, dst) = (&mut hi[..n], &mut lo[b * n..(b + 1) * n]);
+            for (x, y) in src.iter_mut().zip(dst.iter_mut()) {
+                *y += *x * p;
+                *x *= 1.0 - p;
+            }
+        }
+    }
+}
+
+fn split_back(w: &mut [f64], n: usize, ns: usize, r: usize, p: f64) {
+    for a in 0..ns {
+        if a >> r & 1 == 1 {
+            let b = a & !(1 << r);
+            let (lo, hi) = w.split_at_mut(a * n);
+            let (wa, wb) = (&mut hi[..n], &lo[b * n..(b + 1) * n]);
+            for (x, y) in wa.iter_mut().zip(wb.iter()) {
+                *x = (1.0 - p) * *x + p * *y;
+            }
+        }
+    }
+}
+
+fn schedule_forward(src: &[f64], dst: &mut [f64], n: usize, ns: usize) {
+    dst.iter_mut().for_each(|x| *x = 0.0);
+    for a in 0..ns {
+        let k = (a as u64).count_ones();
+        let srow = &src[a * n..(a + 1) * n];
+        if k == 0 {
+            for (d, s) in dst[..n].iter_mut().zip(srow) {
+                *d += s;
+            }
+            continue;
+        }
+        let w = 1.0 / k as f64;
+        let mut m = a;
+        while m != 0 {
+            let r = m.trailing_zeros() as usize;
+            m &= m - 1;
+            let b = a & !(1 << r);
+            for (d, s) in dst[b * n..(b + 1) * n].iter_mut().zip(srow) {
+                *d += s * w;
+            }
+        }
+    }
+}
+
+fn schedule_back(w: &[f64], out: &mut [f64], n: usize, ns: usize) {
+    for a in 0..ns {
+        let k = (a as u64).count_ones();
+        let orow = &mut out[a * n..(a + 1) * n];
+        if k == 0 {
+            orow.copy_from_slice(&w[..n]);
+            continue;
+        }
+        orow.iter_mut().for_each(|x| *x = 0.0);
+        let f = 1.0 / k as f64;
+        let mut m = a;
+        while m != 0 {
+            let r = m.trailing_zeros() as usize;
+            m &= m - 1;
+            let b = a & !(1 << r);
+            for (o, x) in orow.iter_mut().zip(&w[b * n..(b + 1) * n]) {
+                *o += x * f;
+            }
+        }
+    }
+}
+
+/// Forward vectors, backward covectors and prefix sums of one joint plan.
+pub struct Tables {
+    /// `paths[r][t]`, `t = 0..=t_max`.
+    pub paths: Vec<Vec<NodeId>>,
+    /// `M_t` flattened, `t = 0..=t_max`.
+    fwd: Vec<Vec<f64>>,
+    /// `W_t`, `t = 0..=t_max` (`W_{t_max} = 0`).
+    back: Vec<Vec<f64>>,
+    /// `prefix[t] = sum_{s <= t, s < t_max} |M_s|`.
+    prefix: Vec<f64>,
+    /// Pre-capture vectors `Y M_{t-1}` (kept for local scenarios).
+    alpha: Vec<Vec<f64>>,
+    buf: Vec<f64>,
+    buf2: Vec<f64>,
+}
+
+fn at_t(paths: &[Vec<NodeId>], t: usize, out: &mut Vec<NodeId>) {
+    out.clear();
+    out.extend(paths.iter().map(|p| p[t]));
+}
+
+impl Tables {
+    /// Builds every table for `paths` (padded to `t_max + 1`).
+    pub fn new(d: &mut Dense, paths: Vec<Vec<NodeId>>) -> Self {
+        let tm = d.s.t_max as usize;
+        let len = d.len();
+        let mut t = Tables {
+            paths,
+            fwd: vec![vec![0.0; len]; tm + 1],
+            back: vec![vec![0.0; len]; tm + 1],
+            prefix: vec![0.0; tm + 1],
+            alpha: if d.local() {
+                vec![vec![0.0; len]; tm + 1]
+            } else {
+                Vec::new()
+            },
+            buf: vec![0.0; len],
+            buf2: vec![0.0; len],
+        };
+        d.initial(&mut t.fwd[0]);
+        t.forward_from(d, 1);
+        t.backward_to(d, tm);
+        t
+    }
+
+    /// `E[T]` of the current plan.
+    pub fn mean_capture_time(&self) -> f64 {
+        self.prefix[self.prefix.len() - 1]
+    }
+
+    /// Recomputes `M_t` for `t >= from`.
+    pub fn forward_from(&mut self, d: &mut Dense, from: usize) {
+        let tm = d.s.t_max as usize;
+        let (mut prev, mut pos) = (Vec::new(), Vec::new());
+        for t in from..=tm {
+            at_t(&self.paths, t - 1, &mut prev);
+            at_t(&self.paths, t, &mut pos);
+            self.buf.copy_from_slice(&self.fwd[t - 1]);
+            let (lo, hi) = self.fwd.split_at_mut(t);
+            let _ = lo;
+            if !self.alpha.is_empty() {
+                d.alpha_out = Some(std::mem::take(&mut self.alpha[t]));
+            }
+            d.step(t as u32, &prev, &pos, &mut self.buf, &mut hi[0]);
+            if let Some(a) = d.alpha_out.take() {
+                self.alpha[t] = a;
+            }
+        }
+        for t in 0..=tm {
+            let here = if t < tm {
+                self.fwd[t].iter().sum::<f64>()
+            } else {
+                0.0
+            };
+            self.prefix[t] = if t == 0 {
+                here
+            } else {
+                self.prefix[t - 1] + here
+            };
+        }
+    }
+
+    /// Recomputes `W_t` for `t < upto` (`W_upto` must be right).
+    pub fn backward_to(&mut self, d: &mut Dense, upto: usize) {
+        let tm = d.s.t_max as usize;
+        if upto == tm {
+            self.back[tm].iter_mut().for_each(|x| *x = 0.0);
+        }
+        let (mut prev, mut pos) = (Vec::new(), Vec::new());
+        for t in (0..upto).rev() {
+            at_t(&self.paths, t, &mut prev);
+            at_t(&self.paths, t + 1, &mut pos);
+            self.buf.copy_from_slice(&self.back[t + 1]);
+            d.step_back((t + 1) as u32, &prev, &pos, &mut self.buf, &mut self.buf2);
+            for x in self.buf2.iter_mut() {
+                *x += 1.0;
+            }
+            self.back[t].copy_from_slice(&self.buf2);
+        }
+    }
+
+    /// Sets robot `r`'s nodes at steps `a..=b` and updates the tables.
+    pub fn apply(&mut self, d: &mut Dense, r: usize, a: usize, nodes: &[NodeId]) {
+        let b = a + nodes.len() - 1;
+        self.paths[r][a..=b].copy_from_slice(nodes);
+        self.forward_from(d, a);
+        let tm = d.s.t_max as usize;
+        self.backward_to(d, (b + 1).min(tm));
+    }
+
+    /// `M_{t}` (read only).
+    pub fn forward(&self, t: usize) -> &[f64] {
+        &self.fwd[t]
+    }
+    /// The pre-capture vector at `t` (local scenarios only).
+    pub fn alpha(&self, t: usize) -> &[f64] {
+        &self.alpha[t]
+    }
+    /// `W_t` (read only).
+    pub fn backward(&self, t: usize) -> &[f64] {
+        &self.back[t]
+    }
+    /// `sum_{s <= t, s < t_max} |M_s|`.
+    pub fn prefix(&self, t: usize) -> f64 {
+        self.prefix[t]
+    }
+}
+
+/// `E[T]` of padded `paths` by the dense recursion (no tables kept).
+pub fn mean_capture_time(s: &Scenario, paths: &[Vec<NodeId>]) -> f64 {
+    let mut d = Dense::new(s);
+    let tm = s.t_max as usize;
+    let mut cur = vec![0.0; d.len()];
+    let mut nxt = vec![0.0; d.len()];
+    d.initial(&mut cur);
+    let mut total = cur.iter().sum::<f64>();
+    let (mut prev, mut pos) = (Vec::new(), Vec::new());
+    for t in 1..tm {
+        at_t(paths, t - 1, &mut prev);
+        at_t(paths, t, &mut pos);
+        d.step(t as u32, &prev, &pos, &mut cur, &mut nxt);
+        std::mem::swap(&mut cur, &mut nxt);
+        total += cur.iter().sum::<f64>();
+    }
+    if tm == 0 {
+        return 0.0;
+    }
+    total
+}

@@ -1,0 +1,221 @@
+//! Deterministic centralised planners that replan from the team's history,
+//! and the memo that makes evaluating them affordable.
+//!
+//! FHPE- and MILP-style planners decide the team's next moves from the
+//! positions seen so far (a failed robot's position stays frozen, which is
+//! all they learn of a failure). Such a decision is a pure function of the
+//! position history, so [`Memoized`] caches it under a 128-bit hash of the
+//! history: episodes that share a history (every episode until its first
+//! failure; every episode of one alive set under pre-deployment failures)
+//! plan once. The cache only stores what the planner would compute anyway,
+//! so results do not depend on which thread filled it.
+
+use crate::graph::NodeId;
+use crate::model::Scenario;
+use crate::policy::{Controller, ControllerFactory};
+use crate::rng::mix;
+use rand_chacha::ChaCha8Rng;
+use std::any::Any;
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// A planner whose decision depends only on the team's position history.
+pub trait HistoryPlanner: Send + Sync {
+    /// The desired nodes of every robot at step `t = history.len()`, where
+    /// `history[k]` holds every robot's node at time `k` (failed robots frozen).
+    fn plan(&self, history: &[Vec<NodeId>]) -> Vec<NodeId>;
+    /// Figures about the work done so far (solver calls, limits hit), for
+    /// timings.json; `None` if there is nothing to say.
+    fn stats(&self) -> Option<serde_json::Value> {
+        None
+    }
+}
+
+/// A cache of pure values computed once per key: a second caller of a key
+/// being computed waits for it instead of computing it again, so the number
+/// of computations does not depend on how threads interleave. The waiting
+/// caller blocks its thread, so a computation must not use rayon itself (a
+/// rayon worker blocked here could be the one the computation waits for).
+pub struct OnceMap<K, V> {
+    map: Mutex<HashMap<K, Arc<OnceLock<V>>>>,
+}
+
+impl<K: std::hash::Hash + Eq, V: Clone> OnceMap<K, V> {
+    /// An empty map.
+    pub fn new() -> Self {
+        OnceMap {
+            map: Mutex::new(HashMap::new()),
+        }
+    }
+    /// The value of `key`, computed by `make` if nobody has; the flag says
+    /// whether this call computed it.
+    pub fn get_or_compute(&self, key: K, make: impl FnOnce() -> V) -> (V, bool) {
+        let slot = self
+            .map
+            .lock()
+            .expect("planner cache")
+            .entry(key)
+            .or_default()
+            .clone();
+        let mut computed = false;
+        let v = slot.get_or_init(|| {
+            computed = true;
+            make()
+        });
+        (v.clone(), computed)
+    }
+}
+
+impl<K: std::hash::Hash + Eq, V: Clone> Default for OnceMap<K, V> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// A 128-bit hash of a position history (what [`Memoized`] keys decisions on).
+pub type HistoryKey = (u64, u64);
+
+const KEY_SEED: HistoryKey = (0x243F_6A88_85A3_08D3, 0x1319_8A2E_0370_7344);
+
+fn absorb(h: HistoryKey, positions: &[NodeId]) -> HistoryKey {
+    let (mut a, mut b) = h;
+    for &p in positions {
+        a = mix(a ^ p as u64);
+        b = mix(b.wrapping_add(0x632B_E59B_D9B4_E019) ^ (p as u64).rotate_left(17));
+    }
+    (mix(a ^ 0xFF), mix(b ^ 0xFE))
+}
+
+/// The key of a whole history (the same as [`Memoized`]'s incremental one).
+pub fn history_key(history: &[Vec<NodeId>]) -> HistoryKey {
+    history.iter().fold(KEY_SEED, |h, p| absorb(h, p))
+}
+
+/// A [`HistoryPlanner`] with a shared cache of its decisions.
+pub struct Memoized<P> {
+    planner: P,
+    cache: OnceMap<(u32, u64, u64), Arc<[NodeId]>>,
+    plans: AtomicU64,
+    hits: AtomicU64,
+}
+
+impl<P: HistoryPlanner> Memoized<P> {
+    /// Wraps a planner.
+    pub fn new(planner: P) -> Self {
+        Memoized {
+            planner,
+            cache: OnceMap::new(),
+            plans: AtomicU64::new(0),
+            hits: AtomicU64::new(0),
+        }
+    }
+    /// How many decisions were planned (cache misses) and reused (hits).
+    pub fn counts(&self) -> (u64, u64) {
+        (
+            self.plans.load(Ordering::Relaxed),
+            self.hits.load(Ordering::Relaxed),
+        )
+    }
+    /// The planner.
+    pub fn planner(&self) -> &P {
+        &self.planner
+    }
+}
+
+/// Planners shared by the cells of one run (`runner::run`) that need the
+/// same one.
+///
+/// A planner that ignores failures makes the same decisions for every
+/// failure model, so cells that differ only in `rho` (a Table II row) can
+/// share its decisions: the key must capture everything else the planner
+/// depends on ([`failure_blind_key`]). Sharing saves time only: every cached
+/// value is what the planner would compute anyway (except for a MILP solve
+/// stopped by its time limit, which then serves every cell of the row
+/// alike). A registry lives as long as its run, so runs never share.
+#[derive(Clone, Default)]
+pub struct SharedPlanners(Arc<Mutex<HashMap<String, Arc<dyn Any + Send + Sync>>>>);
+
+impl std::fmt::Debug for SharedPlanners {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let n = self.0.lock().map(|m| m.len()).unwrap_or(0);
+        write!(f, "SharedPlanners({n} planners)")
+    }
+}
+
+impl SharedPlanners {
+    /// The memoised planner registered under `key`, made by `make` on first use.
+    pub fn shared<P: HistoryPlanner + 'static>(
+        &self,
+        key: String,
+        make: impl FnOnce() -> P,
+    ) -> Arc<Memoized<P>> {
+        let mut reg = self.0.lock().expect("planner registry");
+        if let Some(m) = reg
+            .get(&key)
+            .and_then(|a| a.clone().downcast::<Memoized<P>>().ok())
+        {
+            return m;
+        }
+        let m = Arc::new(Memoized::new(make()));
+        reg.insert(key, m.clone());
+        m
+    }
+}
+
+/// The [`SharedPlanners::shared`] key of a failure-ignoring planner: everything of the
+/// scenario it depends on (graph, target model, starts) and its parameters.
+pub fn failure_blind_key(name: &str, s: &Scenario, params: &impl std::fmt::Debug) -> String {
+    format!(
+        "{name}|{}|{:?}|{:?}|{:?}|{:?}|{params:?}",
+        s.graph.name(),
+        s.graph.edges(),
+        s.target.motion,
+        s.target.start,
+        s.starts
+    )
+}
+
+struct MemoController<'a, P> {
+    memo: &'a Memoized<P>,
+    history: Vec<Vec<NodeId>>,
+    h: HistoryKey,
+}
+
+impl<P: HistoryPlanner> Controller for MemoController<'_, P> {
+    fn step(&mut self, t: u32, positions: &[NodeId], next: &mut [NodeId]) {
+        self.history.push(positions.to_vec());
+        self.h = absorb(self.h, positions);
+        let key = (t, self.h.0, self.h.1);
+        let memo = self.memo;
+        let (decision, computed) = memo
+            .cache
+            .get_or_compute(key, || memo.planner.plan(&self.history).into());
+        let counter = if computed { &memo.plans } else { &memo.hits };
+        counter.fetch_add(1, Ordering::Relaxed);
+        next.copy_from_slice(&decision);
+    }
+}
+
+impl<P: HistoryPlanner> ControllerFactory for Memoized<P> {
+    fn start(&self, _rng: ChaCha8Rng) -> Box<dyn Controller + '_> {
+        Box::new(MemoController {
+            memo: self,
+            history: Vec::new(),
+            h: KEY_SEED,
+        })
+    }
+    fn is_deterministic(&self) -> bool {
+        true
+    }
+    fn stats(&self) -> Option<serde_json::Value> {
+        let (plans, hits) = self.counts();
+        let mut m = serde_json::Map::new();
+        m.insert("decisions_planned".into(), plans.into());
+        m.insert("decisions_reused".into(), hits.into());
+        if let Some(serde_json::Value::Object(inner)) = self.planner.stats() {
+            m.extend(inner);
+        }
+        Some(m.into())
+    }
+}

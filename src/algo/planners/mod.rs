@@ -1,0 +1,20 @@
+//! Model-based planners: they read the scenario's model (graph, target,
+//! failures) and plan, without training.
+//!
+//! - [`fhpe`]: finite-horizon path enumeration (Hollinger et al. 2009);
+//! - [`milp`]: the receding-horizon MILP (Asfora et al. 2020), feature `milp`;
+//! - [`resilient`]: fixed paths optimised against the exact failure-aware `E[T]`;
+//! - [`adaptive`]: `resilient`'s paths re-planned for the survivors;
+//! - [`optimal_paths`]: the best joint fixed-path plan by enumeration (tiny instances);
+//! - [`dense`]: the incremental exact evaluator the planners search with;
+//! - [`memo`]: history planners, their decision memo and the per-run registry;
+//! - [`belief`]: the one belief update FHPE and the MILP plan on.
+
+pub mod adaptive;
+pub mod belief;
+pub mod dense;
+pub mod fhpe;
+pub mod memo;
+pub mod milp;
+pub mod optimal_paths;
+pub mod resilient;

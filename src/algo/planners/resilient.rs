@@ -1,0 +1,659 @@
+//! `resilient_planner`: fixed paths optimised against the exact expected
+//! capture time under the scenario's own failure model.
+//!
+//! A deterministic decentralised policy is a set of fixed paths, and their
+//! `E[T]` under any failure model of semantics.md is computed exactly by a
+//! forward recursion. This planner optimises that number directly:
+//!
+//! 1. **Construction**, robot by robot in index order: robot `i` walks step by
+//!    step, each step choosing the first node of the best `construct_horizon`-step
+//!    walk by the exact objective over that window (the other robots fixed:
+//!    earlier robots on their planned paths, later ones waiting at their start
+//!    nodes), plus a small terminal term (`construct_horizon` times the mass
+//!    near the walk's end that robot `i` could still catch, weighted
+//!    `0.5^hops`) that breaks ties when no mass is within reach.
+//! 2. **Local search** (coordinate descent over path windows): for every
+//!    robot and every window of `1..=window` consecutive steps, try every
+//!    walk that re-joins the robot's path after the window (or ends freely at
+//!    `t_max`) and keep the best strict improvement. Each candidate is scored
+//!    exactly but incrementally ([`super::dense`]: the forward vectors before
+//!    the window and the backward covectors after it are cached, so a
+//!    candidate costs `O(window * 2^N * (n + m))`, with branch-and-bound on
+//!    the partial sum). Sweeps repeat until none improves or `max_sweeps`.
+//! 3. With stationary sensors *and* in-execution failures the dense state
+//!    cannot hold where sensors stand, so steps 1-2 optimise the `withdraw`
+//!    approximation and a final polish re-scores windows of 1-2 steps with
+//!    [`crate::exact::evaluate`] (at most `polish_evaluations` calls).
+//!
+//! Everything is deterministic (iteration budgets, no clocks; ties keep the
+//! incumbent, then the first candidate in graph order).
+
+#![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
+
+use super::dense::{dense_exact_reason, Dense, SparseDelta, Tables, MAX_DENSE_ROBOTS};
+use crate::algo::{Algorithm, ParamProblems, PrepareContext, Prepared};
+use crate::exact::{self, ExactLimits};
+use crate::graph::{Graph, NodeId};
+use crate::model::{FailedRobots, Scenario};
+use crate::policy::{pad_paths, paths_to_json, Policy};
+use serde::{Deserialize, Serialize};
+
+/// `resilient_planner: {construct_horizon: 4, window: 4, max_sweeps: 30}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ResilientPlannerParams {
+    /// Look-ahead (steps) of the construction.
+    pub construct_horizon: usize,
+    /// Longest window (steps) the local search re-routes.
+    pub window: usize,
+    /// Most local-search sweeps.
+    pub max_sweeps: usize,
+    /// Most exact evaluations of the final polish (stationary sensors with in-execution failures only).
+    pub polish_evaluations: usize,
+    /// Rounds of ruin and recreate (re-build each robot's path against the others, polish, keep if better).
+    pub rebuilds: usize,
+}
+
+impl Default for ResilientPlannerParams {
+    fn default() -> Self {
+        ResilientPlannerParams {
+            construct_horizon: 4,
+            window: 4,
+            max_sweeps: 30,
+            polish_evaluations: 3000,
+            rebuilds: 0,
+        }
+    }
+}
+
+/// The `resilient_planner` algorithm.
+pub struct ResilientPlanner(pub ResilientPlannerParams);
+
+/// What a planning run did.
+#[derive(Debug, Clone, Default)]
+pub struct PlanStats {
+    /// `E[T]` after construction (planner's objective).
+    pub constructed: f64,
+    /// `E[T]` after local search (planner's objective).
+    pub planned: f64,
+    /// Local-search sweeps done.
+    pub sweeps: usize,
+    /// Improving moves accepted.
+    pub accepted: usize,
+    /// Candidate windows scored (complete walks).
+    pub candidates: u64,
+    /// Exact evaluations in the polish.
+    pub polish_evaluations: usize,
+    /// Ruin-and-recreate rebuilds that improved the plan.
+    pub rebuilds_kept: usize,
+}
+
+impl Algorithm for ResilientPlanner {
+    fn name(&self) -> &'static str {
+        "resilient_planner"
+    }
+    fn check_params(&self, problems: &mut ParamProblems) {
+        problems.at_least("construct_horizon", self.0.construct_horizon as u64, 1);
+        problems.at_least("window", self.0.window as u64, 1);
+    }
+    fn check_scenario(&self, s: &Scenario, problems: &mut ParamProblems) {
+        // several targets are allowed: E[number caught] = K P(capture), and
+        // optimising E[T] still favours early capture
+        problems.require(s.num_robots() <= MAX_DENSE_ROBOTS, "", || {
+            format!(
+                "plans with 2^N alive sets; robots.count is {}, at most {MAX_DENSE_ROBOTS}",
+                s.num_robots()
+            )
+        });
+    }
+    fn prepare(&self, s: &Scenario, _ctx: &PrepareContext) -> anyhow::Result<Prepared> {
+        let (paths, stats) = plan(s, &self.0);
+        let ex = exact::evaluate(s, &paths, &ExactLimits::default()).ok();
+        let mut extras = serde_json::Map::new();
+        extras.insert("greedy_paths".into(), paths_to_json(s, &paths));
+        let approx = dense_exact_reason(s).is_some();
+        extras.insert(
+            "planner_objective".into(),
+            (if approx {
+                "withdraw approximation, then exact polish"
+            } else {
+                "exact"
+            })
+            .into(),
+        );
+        let tm = s.t_max as f64;
+        extras.insert(
+            "constructed_resiliency_score".into(),
+            (stats.constructed / tm).into(),
+        );
+        extras.insert(
+            "planned_resiliency_score".into(),
+            (stats.planned / tm).into(),
+        );
+        if let Some(e) = ex {
+            extras.insert(
+                "planned_exact_resiliency_score".into(),
+                e.resiliency_score.into(),
+            );
+        }
+        extras.insert("sweeps".into(), stats.sweeps.into());
+        extras.insert("accepted_moves".into(), stats.accepted.into());
+        extras.insert("candidates_scored".into(), stats.candidates.into());
+        extras.insert("rebuilds_kept".into(), stats.rebuilds_kept.into());
+        if approx {
+            extras.insert("polish_evaluations".into(), stats.polish_evaluations.into());
+        }
+        Ok(Prepared {
+            policy: Policy::FixedPaths(paths),
+            extras,
+            artifacts: Vec::new(),
+        })
+    }
+}
+
+/// Plans fixed paths (padded to `t_max + 1`) for `s`.
+pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, PlanStats) {
+    let approx = dense_exact_reason(s).is_some();
+    let mut sw = s.clone();
+    if approx {
+        sw.failure.failed_robots = FailedRobots::Withdraw;
+    }
+    let mut d = Dense::new(&sw);
+    let mut stats = PlanStats::default();
+    let paths = construct(&mut d, p.construct_horizon.max(1));
+    let mut tables = Tables::new(&mut d, paths);
+    stats.constructed = tables.mean_capture_time();
+    local_search(
+        &mut d,
+        &mut tables,
+        p.window.max(1),
+        p.max_sweeps,
+        &mut stats,
+    );
+    // ruin and recreate: re-build one robot's path against the others, polish, keep if better
+    for _ in 0..p.rebuilds {
+        let mut better = false;
+        for r in 0..d.nr {
+            let mut cand = tables.paths.clone();
+            construct_robot(&mut d, &mut cand, r, p.construct_horizon.max(1));
+            let mut t2 = Tables::new(&mut d, cand);
+            local_search(&mut d, &mut t2, p.window.max(1), p.max_sweeps, &mut stats);
+            let cur = tables.mean_capture_time();
+            if t2.mean_capture_time() < cur - 1e-10 * cur.max(1.0) {
+                tables = t2;
+                stats.rebuilds_kept += 1;
+                better = true;
+            }
+        }
+        if !better {
+            break;
+        }
+    }
+    stats.planned = tables.mean_capture_time();
+    let mut paths = tables.paths;
+    if approx {
+        polish(s, &mut paths, p.polish_evaluations, &mut stats);
+        if let Ok(e) = exact::evaluate(s, &paths, &ExactLimits::default()) {
+            stats.planned = e.mean_capture_time;
+        }
+    }
+    (paths, stats)
+}
+
+fn team_at(paths: &[Vec<NodeId>], t: usize, r: usize, x: NodeId, out: &mut Vec<NodeId>) {
+    out.clear();
+    out.extend(paths.iter().map(|q| q[t]));
+    out[r] = x;
+}
+
+/// Step 1: sequential receding-horizon construction on the exact objective.
+fn construct(d: &mut Dense, h: usize) -> Vec<Vec<NodeId>> {
+    let s = d.s;
+    let tm = s.t_max as usize;
+    let mut paths: Vec<Vec<NodeId>> = s.starts.iter().map(|&v| vec![v; tm + 1]).collect();
+    for i in 0..d.nr {
+        construct_robot(d, &mut paths, i, h);
+    }
+    paths
+}
+
+/// Re-builds robot `i`'s whole path by the construction, the others fixed.
+fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize) {
+    let s = d.s;
+    let tm = s.t_max as usize;
+    let len = d.len();
+    let mut bufs = vec![vec![0.0; len]; h + 1];
+    let mut scratch = vec![0.0; len];
+    let (mut prev, mut pos) = (Vec::new(), Vec::new());
+    let start = paths[i][0];
+    for q in paths[i].iter_mut() {
+        *q = start;
+    }
+    d.initial(&mut bufs[0]);
+    for t in 1..=tm {
+        let depth = h.min(tm + 1 - t);
+        let mut best = (f64::INFINITY, paths[i][t - 1]);
+        let mut walk = vec![0; depth];
+        construct_dfs(
+            d,
+            paths,
+            i,
+            t,
+            depth,
+            0,
+            0.0,
+            &mut walk,
+            &mut bufs,
+            &mut scratch,
+            &mut best,
+        );
+        let x = best.1;
+        for q in paths[i][t..].iter_mut() {
+            *q = x;
+        }
+        team_at(paths, t - 1, i, paths[i][t - 1], &mut prev);
+        team_at(paths, t, i, x, &mut pos);
+        scratch.copy_from_slice(&bufs[0]);
+        d.step(t as u32, &prev, &pos, &mut scratch, &mut bufs[0]);
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn construct_dfs(
+    d: &mut Dense,
+    paths: &[Vec<NodeId>],
+    i: usize,
+    t0: usize,
+    depth: usize,
+    k: usize,
+    acc: f64,
+    walk: &mut Vec<NodeId>,
+    bufs: &mut [Vec<f64>],
+    scratch: &mut [f64],
+    best: &mut (f64, NodeId),
+) {
+    let s = d.s;
+    let tm = s.t_max as usize;
+    let g = &*s.graph;
+    let t = t0 + k;
+    let from = if k == 0 {
+        paths[i][t0 - 1]
+    } else {
+        walk[k - 1]
+    };
+    let (mut prev, mut pos) = (Vec::with_capacity(d.nr), Vec::with_capacity(d.nr));
+    for &x in g.closed_neighbourhood(from) {
+        let x = x as NodeId;
+        walk[k] = x;
+        team_at(paths, t - 1, i, from, &mut prev);
+        team_at(paths, t, i, x, &mut pos);
+        scratch.copy_from_slice(&bufs[k]);
+        let (lo, hi) = bufs.split_at_mut(k + 1);
+        let _ = lo;
+        d.step(t as u32, &prev, &pos, scratch, &mut hi[0]);
+        let here = if t < tm {
+            hi[0].iter().sum::<f64>()
+        } else {
+            0.0
+        };
+        let acc2 = acc + here;
+        if k + 1 == depth {
+            // terminal term: mass robot i could still reach, near its last node
+            let row = g.distances_from(x);
+            let n = d.n;
+            let mut pot = 0.0;
+            for a in 0..d.ns {
+                if a >> i & 1 == 1 {
+                    for (v, &m) in hi[0][a * n..(a + 1) * n].iter().enumerate() {
+                        if m > 0.0 {
+                            pot += m * HALF_POW[(row[v] as usize).min(63)];
+                        }
+                    }
+                }
+            }
+            let score = acc2 - depth as f64 * pot;
+            if score < best.0 - 1e-12 {
+                *best = (score, walk[0]);
+            }
+        } else {
+            construct_dfs(
+                d,
+                paths,
+                i,
+                t0,
+                depth,
+                k + 1,
+                acc2,
+                walk,
+                bufs,
+                scratch,
+                best,
+            );
+        }
+    }
+}
+
+const HALF_POW: [f64; 64] = {
+    let mut t = [0.0; 64];
+    let mut i = 0;
+    let mut x = 1.0;
+    while i < 64 {
+        t[i] = x;
+        x *= 0.5;
+        i += 1;
+    }
+    t
+};
+
+struct Window<'b> {
+    r: usize,
+    a: usize,
+    b: usize,
+    base: f64,
+    best: f64,
+    best_walk: Vec<NodeId>,
+    walk: Vec<NodeId>,
+    bufs: &'b mut Vec<Vec<f64>>,
+    scratch: &'b mut Vec<f64>,
+    candidates: u64,
+}
+
+/// Step 2: best-improvement coordinate descent over windows.
+fn local_search(
+    d: &mut Dense,
+    tb: &mut Tables,
+    max_window: usize,
+    max_sweeps: usize,
+    stats: &mut PlanStats,
+) {
+    let tm = d.s.t_max as usize;
+    let nr = d.nr;
+    let len = d.len();
+    let mut bufs = vec![vec![0.0; len]; max_window + 2];
+    let mut scratch = vec![0.0; len];
+    let mut deltas = vec![SparseDelta::new(d.n, d.ns); max_window + 1];
+    let mut ys = vec![SparseDelta::new(d.n, d.ns); max_window + 1];
+    // "don't look" bits: a window start is re-examined only after a change
+    // nearby in time (of any robot) since it was last examined
+    let mut dirty = vec![vec![true; tm + 1]; nr];
+    let reach = max_window + 2;
+    for _ in 0..max_sweeps {
+        stats.sweeps += 1;
+        let mut improved = false;
+        for r in 0..nr {
+            for a in 1..=tm {
+                if !dirty[r][a] {
+                    continue;
+                }
+                dirty[r][a] = false;
+                for l in 1..=max_window {
+                    let b = a + l - 1;
+                    if b > tm {
+                        break;
+                    }
+                    let cur = tb.mean_capture_time();
+                    let mut w = Window {
+                        r,
+                        a,
+                        b,
+                        base: tb.prefix(a - 1),
+                        best: cur - 1e-10 * cur.max(1.0),
+                        best_walk: Vec::new(),
+                        walk: vec![0; l],
+                        bufs: &mut bufs,
+                        scratch: &mut scratch,
+                        candidates: 0,
+                    };
+                    if d.local() {
+                        let cur = tb.mean_capture_time();
+                        let mut sw = SparseWindow {
+                            r,
+                            a,
+                            b,
+                            best: -1e-10 * cur.max(1.0),
+                            best_walk: Vec::new(),
+                            walk: vec![0; l],
+                            deltas: &mut deltas,
+                            ys: &mut ys,
+                            candidates: 0,
+                        };
+                        sw.deltas[0].clear(d.n, d.ns);
+                        sparse_dfs(d, tb, &mut sw, 0, 0.0);
+                        w.candidates = sw.candidates;
+                        w.best_walk = sw.best_walk;
+                    } else {
+                        w.bufs[0].copy_from_slice(tb.forward(a - 1));
+                        window_dfs(d, tb, &mut w, 0, 0.0);
+                    }
+                    stats.candidates += w.candidates;
+                    if !w.best_walk.is_empty() {
+                        let walk = std::mem::take(&mut w.best_walk);
+                        tb.apply(d, r, a, &walk);
+                        stats.accepted += 1;
+                        improved = true;
+                        let lo = a.saturating_sub(reach).max(1);
+                        let hi = (b + reach).min(tm);
+                        for row in dirty.iter_mut() {
+                            for x in row[lo..=hi].iter_mut() {
+                                *x = true;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
+}
+
+struct SparseWindow<'b> {
+    r: usize,
+    a: usize,
+    b: usize,
+    /// Best change of `E[T]` so far (a candidate must beat it).
+    best: f64,
+    best_walk: Vec<NodeId>,
+    walk: Vec<NodeId>,
+    deltas: &'b mut Vec<SparseDelta>,
+    ys: &'b mut Vec<SparseDelta>,
+    candidates: u64,
+}
+
+/// Robot `r`'s node before step `a + k` of a window re-routing its steps
+/// `a..=b` (`walk` holds the window's first `k` nodes), the node at `b + 1`
+/// where the window re-joins its path (none when it runs to `t_max`), and
+/// the nodes it may take at that step: neighbours from which it can still
+/// re-join. Both window searches
+/// enumerate their walks through here.
+fn window_moves<'g>(
+    g: &'g Graph,
+    paths: &[Vec<NodeId>],
+    r: usize,
+    (a, b): (usize, usize),
+    k: usize,
+    walk: &[NodeId],
+    tm: usize,
+) -> (NodeId, Option<NodeId>, impl Iterator<Item = NodeId> + 'g) {
+    let t = a + k;
+    let from = if k == 0 { paths[r][a - 1] } else { walk[k - 1] };
+    let rejoin = (b < tm).then(|| paths[r][b + 1]);
+    let moves = g
+        .closed_neighbourhood(from)
+        .iter()
+        .map(|&x| x as NodeId)
+        .filter(move |&x| rejoin.is_none_or(|y| g.distance(x, y) as usize <= b + 1 - t));
+    (from, rejoin, moves)
+}
+
+/// The window search on differences: `Delta_t = M'_t - M_t` stays
+/// supported near the changed nodes, and `E' - E = sum_{a <= s < b} |Delta_s| + W_b . Delta_b`
+/// (for local scenarios `L_{b+1}` does not depend on the nodes at `b`).
+fn sparse_dfs(d: &mut Dense, tb: &Tables, w: &mut SparseWindow, k: usize, acc: f64) {
+    let s = d.s;
+    let tm = s.t_max as usize;
+    let g = &*s.graph;
+    let (n, ns) = (d.n, d.ns);
+    let t = w.a + k;
+    let r = w.r;
+    let (_, _, moves) = window_moves(g, &tb.paths, r, (w.a, w.b), k, &w.walk, tm);
+    let old = tb.paths[r][t];
+    {
+        let (dl, _) = w.deltas.split_at_mut(k + 1);
+        d.y_sparse(t as u32, &mut dl[k], &mut w.ys[k]);
+    }
+    let mut pos: Vec<NodeId> = tb.paths.iter().map(|q| q[t]).collect();
+    for x in moves {
+        w.walk[k] = x;
+        pos[r] = x;
+        {
+            let (lo, hi) = w.deltas.split_at_mut(k + 1);
+            let _ = lo;
+            d.delta_capture(&w.ys[k], r, x, old, &pos, tb.alpha(t), &mut hi[0]);
+        }
+        if t == w.b {
+            w.candidates += 1;
+            let change = acc + w.deltas[k + 1].dot(tb.backward(t), n, ns);
+            if change < w.best {
+                w.best = change;
+                w.best_walk = w.walk.clone();
+            }
+        } else {
+            let here = if t < tm {
+                w.deltas[k + 1].sum(n, ns)
+            } else {
+                0.0
+            };
+            // the next level reads deltas[k + 1]
+            sparse_dfs(d, tb, w, k + 1, acc + here);
+        }
+    }
+}
+
+fn window_dfs(d: &mut Dense, tb: &Tables, w: &mut Window, k: usize, acc: f64) {
+    let s = d.s;
+    let tm = s.t_max as usize;
+    let g = &*s.graph;
+    let t = w.a + k;
+    let r = w.r;
+    let (from, target, moves) = window_moves(g, &tb.paths, r, (w.a, w.b), k, &w.walk, tm);
+    let (mut prev, mut pos) = (Vec::with_capacity(d.nr), Vec::with_capacity(d.nr));
+    for x in moves {
+        w.walk[k] = x;
+        team_at(&tb.paths, t - 1, r, from, &mut prev);
+        team_at(&tb.paths, t, r, x, &mut pos);
+        w.scratch.copy_from_slice(&w.bufs[k]);
+        {
+            let (lo, hi) = w.bufs.split_at_mut(k + 1);
+            let _ = lo;
+            d.step(t as u32, &prev, &pos, w.scratch, &mut hi[0]);
+        }
+        let here = if t < tm {
+            w.bufs[k + 1].iter().sum::<f64>()
+        } else {
+            0.0
+        };
+        let acc2 = acc + here;
+        if w.base + acc2 >= w.best {
+            continue; // every later term is non-negative
+        }
+        if t == w.b {
+            w.candidates += 1;
+            let total = if let Some(y) = target {
+                team_at(&tb.paths, t, r, x, &mut prev);
+                team_at(&tb.paths, t + 1, r, y, &mut pos);
+                w.scratch.copy_from_slice(&w.bufs[k + 1]);
+                let (lo, hi) = w.bufs.split_at_mut(k + 2);
+                let _ = lo;
+                d.step((t + 1) as u32, &prev, &pos, w.scratch, &mut hi[0]);
+                let dot: f64 = hi[0]
+                    .iter()
+                    .zip(tb.backward(t + 1))
+                    .map(|(a, b)| a * b)
+                    .sum();
+                w.base + acc2 + dot
+            } else {
+                w.base + acc2
+            };
+            if total < w.best {
+                w.best = total;
+                w.best_walk = w.walk.clone();
+            }
+        } else {
+            window_dfs(d, tb, w, k + 1, acc2);
+        }
+    }
+}
+
+/// Step 3: exact re-scoring of short windows (sensors with in-execution failures).
+fn polish(s: &Scenario, paths: &mut [Vec<NodeId>], budget: usize, stats: &mut PlanStats) {
+    let limits = ExactLimits::default();
+    let Ok(first) = exact::evaluate(s, paths, &limits) else {
+        return;
+    };
+    let mut cur = first.mean_capture_time;
+    let g = &*s.graph;
+    let tm = s.t_max as usize;
+    let mut used = 0usize;
+    let mut improved = true;
+    while improved && used < budget {
+        improved = false;
+        for r in 0..paths.len() {
+            for a in 1..=tm {
+                for l in 1..=2usize {
+                    let b = a + l - 1;
+                    if b > tm || used >= budget {
+                        break;
+                    }
+                    let from = paths[r][a - 1];
+                    let mut cands: Vec<Vec<NodeId>> = Vec::new();
+                    for &x in g.closed_neighbourhood(from) {
+                        let x = x as NodeId;
+                        if l == 1 {
+                            cands.push(vec![x]);
+                        } else {
+                            for &y in g.closed_neighbourhood(x) {
+                                cands.push(vec![x, y as NodeId]);
+                            }
+                        }
+                    }
+                    let old: Vec<NodeId> = paths[r][a..=b].to_vec();
+                    let mut best: Option<(f64, Vec<NodeId>)> = None;
+                    for c in cands {
+                        if c == old || (b < tm && !g.is_move(c[l - 1], paths[r][b + 1])) {
+                            continue;
+                        }
+                        if used >= budget {
+                            break;
+                        }
+                        paths[r][a..=b].copy_from_slice(&c);
+                        used += 1;
+                        if let Ok(e) = exact::evaluate(s, paths, &limits) {
+                            let thr = best.as_ref().map_or(cur - 1e-10 * cur.max(1.0), |b| b.0);
+                            if e.mean_capture_time < thr {
+                                best = Some((e.mean_capture_time, c.clone()));
+                            }
+                        }
+                    }
+                    match best {
+                        Some((v, c)) => {
+                            paths[r][a..=b].copy_from_slice(&c);
+                            cur = v;
+                            stats.accepted += 1;
+                            improved = true;
+                        }
+                        None => paths[r][a..=b].copy_from_slice(&old),
+                    }
+                }
+            }
+        }
+    }
+    stats.polish_evaluations = used;
+}
+
+/// Pads and returns; a helper for tests and benches.
+pub fn padded(mut paths: Vec<Vec<NodeId>>, t_max: u32) -> Vec<Vec<NodeId>> {
+    pad_paths(&mut paths, t_max);
+    paths
+}
