@@ -179,16 +179,76 @@ pub fn evaluate(
     evaluate_forced(s, paths, limits, None)
 }
 
+/// Fixed paths read at any time (a path shorter than `t + 1` stays at its end).
+#[derive(Clone, Copy)]
+struct PathTable<'a>(&'a [Vec<NodeId>]);
+
+impl PathTable<'_> {
+    /// Robot `i`'s node at time `t`.
+    #[inline]
+    fn at(&self, i: usize, t: u32) -> NodeId {
+        let p = &self.0[i];
+        p[(t as usize).min(p.len() - 1)]
+    }
+}
+
+/// Scratch of the move-and-capture step.
+#[derive(Default)]
+struct StepScratch {
+    next_mass: Vec<f64>,
+    robots: Vec<NodeId>,
+    choices: Vec<NodeId>,
+    swaps: Vec<(NodeId, NodeId)>,
+}
+
 /// [`evaluate`], with the victim of each schedule step given (`(step,
 /// robot)`) instead of drawn uniformly: one failure history of a
 /// closed-loop controller ([`evaluate_controller`]).
+///
+/// The recursion follows semantics.md's step order: the start states after
+/// pre-deployment failures, then per step the failures (independent, then
+/// the schedule's), and the target's move with the robots' moves and capture.
 fn evaluate_forced(
     s: &Scenario,
     paths: &[Vec<NodeId>],
     limits: &ExactLimits,
     victims: Option<&[(u32, usize)]>,
 ) -> Result<ExactResult, ExactError> {
-    let n = s.num_nodes();
+    check_paths(s, paths)?;
+    let paths = PathTable(paths);
+    let t_max = s.t_max;
+    let mut by_step = vec![0.0; t_max as usize + 1];
+    let mut st = deployed_states(s, paths);
+    st.check(limits, 0)?;
+    by_step[0] = capture_step(&mut st, |r| paths.at(r, 0));
+
+    let exec_p: Vec<f64> = match &s.failure.in_execution {
+        ExecFailures::PerStep(p) => p.clone(),
+        ExecFailures::Schedule(_) => vec![0.0; s.num_robots()],
+    };
+    let schedule: &[u32] = match &s.failure.in_execution {
+        ExecFailures::Schedule(v) => v,
+        ExecFailures::PerStep(_) => &[],
+    };
+    let mut scratch = StepScratch {
+        next_mass: vec![0.0; s.num_nodes()],
+        ..Default::default()
+    };
+    for t in 1..=t_max {
+        // 1. in-execution failures (robots stand at p_{t-1})
+        independent_failures(&mut st, &exec_p, paths, t);
+        if schedule.contains(&t) {
+            st = scheduled_failure(st, s.failure.sensors(), paths, t, victims);
+        }
+        st.check(limits, t)?;
+        // 2. target moves, 3. robots move, 4. capture
+        by_step[t as usize] = move_and_capture(s, &mut st, paths, t, &mut scratch);
+    }
+    Ok(result(s, by_step, st.list.len()))
+}
+
+/// The paths must be one per robot, begin at the start nodes and follow edges.
+fn check_paths(s: &Scenario, paths: &[Vec<NodeId>]) -> Result<(), ExactError> {
     let nr = s.num_robots();
     if paths.len() != nr {
         return Err(ExactError::BadPaths(format!(
@@ -208,142 +268,150 @@ fn evaluate_forced(
             )));
         }
     }
-    let at = |i: usize, t: u32| -> NodeId {
-        let p = &paths[i];
-        p[(t as usize).min(p.len() - 1)]
-    };
-    let sensors = s.failure.sensors();
-    let swap = s.capture == CaptureRule::NodeOrSwap;
-    let g = &*s.graph;
-    let t_max = s.t_max;
-    let mut by_step = vec![0.0; t_max as usize + 1];
+    Ok(())
+}
 
-    let mut st = States::new(n, sensors);
+/// `t = 0`: the target's start distribution, split over the alive sets that
+/// pre-deployment failures leave (sensors on their start nodes).
+fn deployed_states(s: &Scenario, paths: PathTable<'_>) -> States {
+    let nr = s.num_robots();
+    let mut st = States::new(s.num_nodes(), s.failure.sensors());
     let all: u64 = if nr == 64 { u64::MAX } else { (1u64 << nr) - 1 };
     let first = st.slot(Key {
         alive: all,
         sensors: vec![0; st.words],
     });
     st.list[first].mass.copy_from_slice(&s.target.start);
-
-    // t = 0: pre-deployment failures, sensors on start nodes
     for (r, &p) in s.failure.predeployment.iter().enumerate() {
         if p > 0.0 {
             for i in 0..st.list.len() {
                 if st.list[i].key.alive >> r & 1 == 1 {
-                    st.split(i, r, s.starts[r], p, 1.0 - p);
+                    st.split(i, r, paths.at(r, 0), p, 1.0 - p);
                 }
             }
         }
     }
     st.prune();
-    st.check(limits, 0)?;
-    by_step[0] = capture_step(&mut st, |r| at(r, 0));
+    st
+}
 
-    let exec_p: Vec<f64> = match &s.failure.in_execution {
-        ExecFailures::PerStep(p) => p.clone(),
-        ExecFailures::Schedule(_) => vec![0.0; nr],
-    };
-    let schedule: &[u32] = match &s.failure.in_execution {
-        ExecFailures::Schedule(v) => v,
-        ExecFailures::PerStep(_) => &[],
-    };
-    let mut next_mass = vec![0.0; n];
-    let mut robots: Vec<NodeId> = Vec::with_capacity(nr);
-    let mut choices: Vec<NodeId> = Vec::new();
-    let mut swaps: Vec<(NodeId, NodeId)> = Vec::new();
-
-    for t in 1..=t_max {
-        // 1. in-execution failures (robots stand at p_{t-1})
-        for (r, &p) in exec_p.iter().enumerate() {
-            if p > 0.0 {
-                for i in 0..st.list.len() {
-                    if st.list[i].key.alive >> r & 1 == 1 {
-                        st.split(i, r, at(r, t - 1), p, 1.0 - p);
-                    }
+/// Step 1, independent failures: each functioning robot `r` fails with `exec_p[r]`.
+fn independent_failures(st: &mut States, exec_p: &[f64], paths: PathTable<'_>, t: u32) {
+    for (r, &p) in exec_p.iter().enumerate() {
+        if p > 0.0 {
+            for i in 0..st.list.len() {
+                if st.list[i].key.alive >> r & 1 == 1 {
+                    st.split(i, r, paths.at(r, t - 1), p, 1.0 - p);
                 }
             }
         }
-        if schedule.contains(&t) {
-            let old = std::mem::replace(&mut st, States::new(n, sensors));
-            for state in old.list {
-                let k = state.key.alive.count_ones();
-                if k == 0 {
-                    let j = st.slot(state.key);
-                    add(&mut st.list[j].mass, &state.mass, 1.0);
-                    continue;
-                }
-                let forced =
-                    victims.map(|v| v.iter().find(|&&(step, _)| step == t).map(|&(_, r)| r));
-                let (w, mut m) = match forced {
-                    // the given victim, if it still functions in this state
-                    Some(Some(r)) if state.key.alive >> r & 1 == 1 => (1.0, 1u64 << r),
-                    Some(_) => {
-                        let j = st.slot(state.key);
-                        add(&mut st.list[j].mass, &state.mass, 1.0);
-                        continue;
-                    }
-                    None => (1.0 / k as f64, state.key.alive),
-                };
-                while m != 0 {
-                    let r = m.trailing_zeros() as usize;
-                    m &= m - 1;
-                    let mut key = state.key.clone();
-                    key.alive &= !(1u64 << r);
-                    if sensors {
-                        let v = at(r, t - 1);
-                        key.sensors[v / 64] |= 1u64 << (v % 64);
-                    }
-                    let j = st.slot(key);
-                    add(&mut st.list[j].mass, &state.mass, w);
-                }
-            }
-        }
-        st.check(limits, t)?;
-
-        // 2. target moves, 3. robots move, 4. capture
-        let mut caught = 0.0;
-        for state in st.list.iter_mut() {
-            let alive = state.key.alive;
-            if alive == 0 && !sensors {
-                continue; // nobody can catch this mass any more
-            }
-            robots.clear();
-            swaps.clear();
-            let mut m = alive;
-            while m != 0 {
-                let r = m.trailing_zeros() as usize;
-                m &= m - 1;
-                robots.push(at(r, t - 1));
-                let (from, to) = (at(r, t - 1), at(r, t));
-                if swap && from != to && !swaps.contains(&(to, from)) {
-                    // target moving to -> from while the robot moves from -> to
-                    swaps.push((to, from));
-                }
-            }
-            next_mass.iter_mut().for_each(|x| *x = 0.0);
-            for u in 0..n {
-                let mu = state.mass[u];
-                if mu == 0.0 {
-                    continue;
-                }
-                let mut push = |v: NodeId, p: f64| {
-                    if swap && swaps.contains(&(u, v)) {
-                        caught += mu * p;
-                    } else {
-                        next_mass[v] += mu * p;
-                    }
-                };
-                s.target
-                    .motion
-                    .for_each_move(g, u, &robots, &mut choices, &mut push);
-            }
-            std::mem::swap(&mut state.mass, &mut next_mass);
-            caught += zero_caught(state, sensors, &mut |r| at(r, t));
-        }
-        by_step[t as usize] = caught;
     }
+}
 
+/// Step 1, a schedule step: each alive set moves to each of its one-smaller
+/// subsets with equal probability (or loses the given victim).
+fn scheduled_failure(
+    old: States,
+    sensors: bool,
+    paths: PathTable<'_>,
+    t: u32,
+    victims: Option<&[(u32, usize)]>,
+) -> States {
+    let mut st = States::new(old.n, sensors);
+    for state in old.list {
+        let k = state.key.alive.count_ones();
+        if k == 0 {
+            let j = st.slot(state.key);
+            add(&mut st.list[j].mass, &state.mass, 1.0);
+            continue;
+        }
+        let forced = victims.map(|v| v.iter().find(|&&(step, _)| step == t).map(|&(_, r)| r));
+        let (w, mut m) = match forced {
+            // the given victim, if it still functions in this state
+            Some(Some(r)) if state.key.alive >> r & 1 == 1 => (1.0, 1u64 << r),
+            Some(_) => {
+                let j = st.slot(state.key);
+                add(&mut st.list[j].mass, &state.mass, 1.0);
+                continue;
+            }
+            None => (1.0 / k as f64, state.key.alive),
+        };
+        while m != 0 {
+            let r = m.trailing_zeros() as usize;
+            m &= m - 1;
+            let mut key = state.key.clone();
+            key.alive &= !(1u64 << r);
+            if sensors {
+                let v = paths.at(r, t - 1);
+                key.sensors[v / 64] |= 1u64 << (v % 64);
+            }
+            let j = st.slot(key);
+            add(&mut st.list[j].mass, &state.mass, w);
+        }
+    }
+    st
+}
+
+/// Steps 2-4 of time `t` for every state: the target moves (by the model's
+/// rule, the reactive one fleeing the functioning robots at `p_{t-1}`), the
+/// robots move, and the mass they catch (on a node, by a swap, or at a
+/// sensor) is removed; returns it.
+fn move_and_capture(
+    s: &Scenario,
+    st: &mut States,
+    paths: PathTable<'_>,
+    t: u32,
+    sc: &mut StepScratch,
+) -> f64 {
+    let sensors = s.failure.sensors();
+    let swap = s.capture == CaptureRule::NodeOrSwap;
+    let g = &*s.graph;
+    let mut caught = 0.0;
+    for state in st.list.iter_mut() {
+        let alive = state.key.alive;
+        if alive == 0 && !sensors {
+            continue; // nobody can catch this mass any more
+        }
+        sc.robots.clear();
+        sc.swaps.clear();
+        let mut m = alive;
+        while m != 0 {
+            let r = m.trailing_zeros() as usize;
+            m &= m - 1;
+            sc.robots.push(paths.at(r, t - 1));
+            let (from, to) = (paths.at(r, t - 1), paths.at(r, t));
+            if swap && from != to && !sc.swaps.contains(&(to, from)) {
+                // target moving to -> from while the robot moves from -> to
+                sc.swaps.push((to, from));
+            }
+        }
+        sc.next_mass.iter_mut().for_each(|x| *x = 0.0);
+        for u in 0..g.num_nodes() {
+            let mu = state.mass[u];
+            if mu == 0.0 {
+                continue;
+            }
+            let (next_mass, swaps) = (&mut sc.next_mass, &sc.swaps);
+            let mut push = |v: NodeId, p: f64| {
+                if swap && swaps.contains(&(u, v)) {
+                    caught += mu * p;
+                } else {
+                    next_mass[v] += mu * p;
+                }
+            };
+            s.target
+                .motion
+                .for_each_move(g, u, &sc.robots, &mut sc.choices, &mut push);
+        }
+        std::mem::swap(&mut state.mass, &mut sc.next_mass);
+        caught += zero_caught(state, sensors, &mut |r| paths.at(r, t));
+    }
+    caught
+}
+
+/// `E[T]`, RS and the capture probability from the capture mass of each step.
+fn result(s: &Scenario, by_step: Vec<f64>, peak_states: usize) -> ExactResult {
+    let t_max = s.t_max;
     let capture_probability: f64 = by_step.iter().sum();
     let mean_capture_time = by_step
         .iter()
@@ -351,14 +419,14 @@ fn evaluate_forced(
         .map(|(t, &p)| t as f64 * p)
         .sum::<f64>()
         + t_max as f64 * (1.0 - capture_probability).max(0.0);
-    Ok(ExactResult {
+    ExactResult {
         mean_capture_time,
         capture_probability,
         resiliency_score: mean_capture_time / t_max as f64,
         mean_targets_captured: s.target.count as f64 * capture_probability,
         capture_by_step: by_step,
-        peak_states: st.list.len(),
-    })
+        peak_states,
+    }
 }
 
 fn add(dst: &mut [f64], src: &[f64], w: f64) {

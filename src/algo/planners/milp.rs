@@ -558,7 +558,9 @@ impl Moves {
     }
 }
 
-/// Solves the horizon-`h` MILP from nodes `q` and belief `b`.
+/// Solves the horizon-`h` MILP from nodes `q` and belief `b`: builds the
+/// robots' moves and the capture rows, configures HiGHS (warm start,
+/// budget), solves, and reads the decision.
 #[cfg(feature = "milp")]
 pub fn solve(
     s: &Scenario,
@@ -567,21 +569,55 @@ pub fn solve(
     p: &MilpParams,
     warm: Option<&[Vec<NodeId>]>,
 ) -> Result<MilpDecision, String> {
-    use highs::{Col, HighsModelStatus, RowProblem, Sense};
+    use highs::{RowProblem, Sense};
     let g = &*s.graph;
-    let n = g.num_nodes();
-    let h = p.horizon;
     let mut bd = Builder {
         pb: RowProblem::new(),
         init: Vec::new(),
     };
-    let at = |r: usize, tau: usize| warm.map(|w| w[r][tau]);
-    let team = Team { g, q, h, warm };
+    let team = Team {
+        g,
+        q,
+        h: p.horizon,
+        warm,
+    };
     let moves = match p.formulation {
         Formulation::Robots => Moves::robots(&mut bd, &team),
         Formulation::TeamFlow => Moves::flow(&mut bd, &team),
     };
-    // Gamma as incoming lists: into[v] = [(u, Gamma(u, v))], from the belief's motion model
+    let offset = add_capture_rows(&mut bd, s, &team, &moves, b, p.discount);
+    let Builder { pb, init } = bd;
+    let mut model = pb.optimise(Sense::Minimise);
+    configure(&mut model, p);
+    if warm.is_some() {
+        if let Err(e) = model.try_set_solution(Some(&init), None, None, None) {
+            tracing::warn!("milp: HiGHS refused the warm start ({e:?}); solving without it");
+        }
+    }
+    let mut budget = lp_budget::Budget::new(p.lp_iteration_limit);
+    let solved = budget.solve(model)?;
+    let (hit_time_limit, hit_lp_iteration_limit) = stop_reason(&solved, &budget, p)?;
+    let walks = moves.walks(g, q, solved.get_solution().columns());
+    let next = walks.iter().map(|w| w[1]).collect();
+    let (gap, captured, objective) = gap_and_objective(&solved, offset);
+    tracing::debug!(gap, objective, captured, "milp solve");
+    Ok(MilpDecision {
+        next,
+        gap,
+        captured,
+        objective,
+        walks,
+        hit_time_limit,
+        hit_lp_iteration_limit,
+        lp_iterations: budget.lp_iterations(),
+    })
+}
+
+/// The target's motion as incoming lists, `into[v] = [(u, Gamma(u, v))]`,
+/// from the belief's motion model.
+#[cfg(feature = "milp")]
+fn incoming_motion(s: &Scenario) -> Vec<Vec<(NodeId, f64)>> {
+    let n = s.num_nodes();
     let mut into: Vec<Vec<(NodeId, f64)>> = vec![Vec::new(); n];
     let mut unit = vec![0.0; n];
     for u in 0..n {
@@ -593,6 +629,28 @@ pub fn solve(
         }
         unit[u] = 0.0;
     }
+    into
+}
+
+/// The uncaught-mass columns `beta[tau][v]` and their rows for `tau =
+/// 1..=h` (with the warm plan's values as the initial solution); returns the
+/// objective's constant offset `sum_tau gamma^tau sum_v alpha_max[tau][v]`,
+/// carried by a column fixed at 1 so that the objective is minus the
+/// discounted captured mass.
+#[cfg(feature = "milp")]
+fn add_capture_rows(
+    bd: &mut Builder,
+    s: &Scenario,
+    team: &Team<'_>,
+    moves: &Moves,
+    b: &[f64],
+    discount: f64,
+) -> f64 {
+    use highs::Col;
+    let n = s.num_nodes();
+    let q = team.q;
+    let at = |r: usize, tau: usize| team.warm.map(|w| w[r][tau]);
+    let into = incoming_motion(s);
     let mut prev_beta: Vec<Option<Col>> = vec![None; n];
     let mut prev_const: Vec<f64> = b.to_vec();
     let mut gamma_tau = 1.0;
@@ -601,8 +659,8 @@ pub fn solve(
     let mut alpha_max = b.to_vec();
     // the warm plan's uncaught mass (beta at tau - 1)
     let mut warm_beta = b.to_vec();
-    for tau in 1..=h {
-        gamma_tau *= p.discount;
+    for tau in 1..=team.h {
+        gamma_tau *= discount;
         alpha_max = belief::predict(s, &alpha_max);
         offset += gamma_tau * alpha_max.iter().sum::<f64>();
         let mut occupied = vec![false; n];
@@ -655,12 +713,16 @@ pub fn solve(
     }
     // the objective as minus the discounted capture mass, so that the relative
     // gap is relative to what the plan catches (the uncaught mass is mostly
-    // out of reach and would make a 1 % gap a loose one): a column fixed at 1
-    // carries the constant sum_tau gamma^tau sum_v alpha_max[tau][v]
+    // out of reach and would make a 1 % gap a loose one)
     bd.init.push(1.0);
     bd.pb.add_column(-offset, 1.0..=1.0);
-    let Builder { pb, init } = bd;
-    let mut model = pb.optimise(Sense::Minimise);
+    offset
+}
+
+/// HiGHS's options: one thread, a fixed seed, the limits; then the
+/// diagnostic overrides of `RMURES_HIGHS_OPTS` (recorded in results.json's extras).
+#[cfg(feature = "milp")]
+fn configure(model: &mut highs::Model, p: &MilpParams) {
     model.make_quiet();
     if std::env::var_os("RMURES_HIGHS_LOG").is_some() {
         model.set_option("output_flag", true);
@@ -671,7 +733,6 @@ pub fn solve(
     model.set_option("mip_max_nodes", p.node_limit as i32);
     model.set_option("mip_rel_gap", p.gap);
     model.set_option("time_limit", p.time_limit);
-    // a diagnostic override of any option (recorded in results.json's extras)
     if let Ok(opts) = std::env::var("RMURES_HIGHS_OPTS") {
         for kv in opts.split(',').filter(|x| !x.is_empty()) {
             let (k, v) = kv.split_once('=').unwrap_or((kv, ""));
@@ -686,13 +747,17 @@ pub fn solve(
             }
         }
     }
-    if warm.is_some() {
-        if let Err(e) = model.try_set_solution(Some(&init), None, None, None) {
-            tracing::warn!("milp: HiGHS refused the warm start ({e:?}); solving without it");
-        }
-    }
-    let mut budget = lp_budget::Budget::new(p.lp_iteration_limit);
-    let solved = budget.solve(model)?;
+}
+
+/// Why the solve stopped, `(hit_time_limit, hit_lp_iteration_limit)`, or
+/// an error when HiGHS failed or found no feasible plan.
+#[cfg(feature = "milp")]
+fn stop_reason(
+    solved: &highs::SolvedModel,
+    budget: &lp_budget::Budget,
+    p: &MilpParams,
+) -> Result<(bool, bool), String> {
+    use highs::HighsModelStatus;
     let status = solved.status();
     match status {
         HighsModelStatus::Optimal
@@ -714,12 +779,15 @@ pub fn solve(
     if solved.primal_solution_status() != highs::HighsSolutionStatus::Feasible {
         return Err("HiGHS found no feasible plan".into());
     }
-    let sol = solved.get_solution();
-    let walks = moves.walks(g, q, sol.columns());
-    let next = walks.iter().map(|w| w[1]).collect();
-    // the gap relative to the captured mass, computed here: HiGHS divides by
-    // its objective, which is ~0 (and the gap meaningless) when the plan
-    // catches nothing; a bound within HiGHS's absolute gap (1e-6) closes it
+    Ok((hit_time_limit, hit_lp_iteration_limit))
+}
+
+/// `(gap, captured, objective)`: the gap relative to the captured mass,
+/// computed here (HiGHS divides by its objective, which is ~0, and the gap
+/// meaningless, when the plan catches nothing; a bound within HiGHS's
+/// absolute gap, 1e-6, closes it).
+#[cfg(feature = "milp")]
+fn gap_and_objective(solved: &highs::SolvedModel, offset: f64) -> (f64, f64, f64) {
     let upper = solved.objective_value();
     let lower = solved
         .double_info_value(c"mip_dual_bound")
@@ -730,18 +798,7 @@ pub fn solve(
     } else {
         (upper - lower) / captured.abs().max(1e-12)
     };
-    let objective = upper + offset;
-    tracing::debug!(gap, objective, captured, "milp solve");
-    Ok(MilpDecision {
-        next,
-        gap,
-        captured,
-        objective,
-        walks,
-        hit_time_limit,
-        hit_lp_iteration_limit,
-        lp_iterations: budget.lp_iterations(),
-    })
+    (gap, captured, upper + offset)
 }
 
 /// One warning per process: every later hit is only counted (timings.json's
