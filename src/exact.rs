@@ -356,6 +356,7 @@ fn scheduled_failure(
 /// rule, the reactive one fleeing the functioning robots at `p_{t-1}`), the
 /// robots move, and the mass they catch (on a node, by a swap, or at a
 /// sensor) is removed; returns it.
+#[inline(never)]
 fn move_and_capture(
     s: &Scenario,
     st: &mut States,

@@ -160,7 +160,7 @@ impl TargetModel {
     /// uniform index, a matrix row one uniform number, a reactive target one
     /// index among its adversarial choices when there are several.
     /// `robots` are the functioning robots' nodes at `t - 1`; `choices` is scratch.
-    #[inline]
+    #[inline(always)]
     pub fn step<R: Rng + ?Sized>(
         &self,
         graph: &Graph,

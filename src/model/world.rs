@@ -74,7 +74,7 @@ impl World {
 
     /// Step 2: every target moves by [`super::TargetModel::step`]; the
     /// reactive rule flees the functioning robots at their nodes `p_{t-1}`.
-    #[inline]
+    #[inline(always)]
     pub fn move_targets<R: Rng + ?Sized>(&mut self, s: &Scenario, rng: &mut R) {
         self.prev_targets.clear();
         self.prev_targets.extend_from_slice(&self.targets);

@@ -322,7 +322,7 @@ impl Mlp {
     ///
     /// Same value as [`Mlp::forward_from_projection_plus`] to rounding; the
     /// sum runs `b2 + sum_u w2_u act_u` over the active units in order.
-    #[inline]
+    #[inline(always)]
     pub fn scalar_from_projection_plus(
         &self,
         z: &[f64],
@@ -336,21 +336,23 @@ impl Mlp {
         let b1 = &self.params[w1_end..b1_end];
         let w2 = &self.params[b1_end..w2_end];
         let mut acc = self.params[w2_end];
+        let (z, w1, b1, w2) = (&z[..h], &w1[..h], &b1[..h], &w2[..h]);
+        let units = z.iter().zip(w1).zip(b1).zip(w2);
         match pre_out {
             None => {
-                for u in 0..h {
-                    let a = z[u] + w1[u] + b1[u];
+                for (((&zu, &wu), &bu), &vu) in units {
+                    let a = zu + wu + bu;
                     if a > 0.0 {
-                        acc += a * w2[u];
+                        acc += a * vu;
                     }
                 }
             }
             Some(out) => {
-                for u in 0..h {
-                    let a = z[u] + w1[u] + b1[u];
+                for (((&zu, &wu), &bu), &vu) in units {
+                    let a = zu + wu + bu;
                     out.push(a);
                     if a > 0.0 {
-                        acc += a * w2[u];
+                        acc += a * vu;
                     }
                 }
             }

@@ -85,9 +85,13 @@ impl HistoryEncoder {
     ) {
         let h = net.hidden();
         let l = go.len();
-        dscratch.clear();
-        dscratch.resize((l + 1) * h, 0.0);
-        let (d_all, acc) = dscratch.split_at_mut(l * h);
+        if dscratch.len() < (l + 1) * h {
+            dscratch.resize((l + 1) * h, 0.0);
+        }
+        // every d_k is written in full below; only the recursion's accumulator starts at 0
+        let (d_all, rest) = dscratch.split_at_mut(l * h);
+        let acc = &mut rest[..h];
+        acc.iter_mut().for_each(|a| *a = 0.0);
         for k in 0..l {
             let d = &mut d_all[k * h..(k + 1) * h];
             net.backward_scalar_from_pre(&pre[k * h..(k + 1) * h], go[k], grad, d);
