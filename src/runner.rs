@@ -195,6 +195,7 @@ pub fn eval_weights(
             policy,
             extras,
             artifacts: Vec::new(),
+            exact_stand_in: None,
         };
         evaluate_cell(
             cell,
@@ -283,7 +284,10 @@ pub fn evaluate_cell(
     // parallel and fill its decision memo, which the Monte Carlo episodes
     // (following the same few trajectories) then reuse
     let t2 = Instant::now();
-    let (exact, exact_skipped) = exact_figures(cell, name, &prepared.policy, opts)?;
+    let (exact, exact_skipped) = match &prepared.exact_stand_in {
+        Some(paths) => exact_figures(cell, name, &Policy::FixedPaths(paths.clone()), opts)?,
+        None => exact_figures(cell, name, &prepared.policy, opts)?,
+    };
     let exact_seconds = t2.elapsed().as_secs_f64();
 
     let t1 = Instant::now();

@@ -36,6 +36,10 @@ pub struct Prepared {
     pub extras: serde_json::Map<String, serde_json::Value>,
     /// Extra files.
     pub artifacts: Vec<Artifact>,
+    /// Fixed paths to evaluate exactly in place of a stochastic `policy`
+    /// (a policy learner's greedy paths): the cell's `exact_*` figures are
+    /// then those of these paths, while Monte Carlo samples `policy`.
+    pub exact_stand_in: Option<Vec<Vec<crate::graph::NodeId>>>,
 }
 
 /// A searcher: from a scenario to a policy.

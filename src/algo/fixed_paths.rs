@@ -110,6 +110,7 @@ impl Algorithm for FixedPathsAlgorithm {
             policy: Policy::FixedPaths(paths),
             extras,
             artifacts: Vec::new(),
+            exact_stand_in: None,
         })
     }
 }

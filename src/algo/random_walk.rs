@@ -76,6 +76,7 @@ impl Algorithm for RandomWalkAlgorithm {
             })),
             extras: serde_json::Map::new(),
             artifacts: Vec::new(),
+            exact_stand_in: None,
         })
     }
 }

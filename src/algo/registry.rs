@@ -8,6 +8,7 @@
 //! adding an algorithm is one file plus one row here. A row marked `required`
 //! has no default parameters (the bare name is refused).
 
+use super::learners::ce_pg::{CePg, CePgParams};
 use super::learners::vdn::{LearnerAlgorithm, LearnerParams};
 use super::planners::adaptive::AdaptivePlannerAlgorithm;
 use super::planners::fhpe::{Fhpe, FhpeParams};
@@ -103,6 +104,8 @@ algorithms! {
     V2dn("v2dn", LearnerParams, default) => |p| Box::new(LearnerAlgorithm { params: p.clone(), v2dn: true });
     /// VDN: value decomposition with sum mixing.
     Vdn("vdn", LearnerParams, default) => |p| Box::new(LearnerAlgorithm { params: p.clone(), v2dn: false });
+    /// CE-PG: REINFORCE with a cross-entropy dispersion term (Guo et al. 2023).
+    CePg("ce_pg", CePgParams, default) => |p| Box::new(CePg(p.clone()));
 }
 impl_tagged_deserialize!(AlgorithmSpec);
 

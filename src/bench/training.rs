@@ -1,7 +1,10 @@
-//! Learner training speed: one v2dn training on MUSEUM, 5 robots
-//! (`rmures bench --what training`), forward and backward passes included.
+//! Learner training speed: one training per learner on MUSEUM, 5 robots,
+//! pre-deployment 0.2 (`rmures bench --what training`), forward and backward
+//! passes included, and the projected cost of the learners' half of Tables
+//! II and III.
 
 use super::museum_scenario;
+use crate::algo::learners::ce_pg::{CePgParams, PgTrainer};
 use crate::algo::learners::vdn::{LearnerParams, Trainer};
 use crate::algo::PrepareContext;
 use crate::model::{ExecFailures, FailedRobots, FailureModel};
@@ -36,10 +39,25 @@ pub fn report(epochs: u64) -> anyhow::Result<String> {
     let log = tr.train();
     let secs = t0.elapsed().as_secs_f64();
     let steps = log.total_robot_steps();
-    Ok(format!(
+    let mut out = format!(
         "v2dn training, MUSEUM, 5 robots, pre-deployment 0.2, hidden {}, {epochs} epochs: {secs:.2} s, {steps} robot-steps, {:.3e} robot-steps/s (one core, forward + backward), final mean squared TD error {:.3}\n",
         params.hidden,
         steps as f64 / secs,
-        log.tail_means().mean_squared_td_error
-    ))
+        log.tail_means().metric
+    );
+    let pg = CePgParams {
+        epochs,
+        ..CePgParams::default()
+    };
+    let t0 = std::time::Instant::now();
+    let mut tr = PgTrainer::new(&s, &pg, &ctx);
+    let log = tr.train();
+    let secs = t0.elapsed().as_secs_f64();
+    let steps = log.total_robot_steps();
+    out += &format!(
+        "ce_pg training, same cell, {epochs} epochs: {secs:.2} s, {steps} robot-steps, {:.3e} robot-steps/s, final mean policy entropy {:.3}\n",
+        steps as f64 / secs,
+        log.tail_means().metric
+    );
+    Ok(out)
 }

@@ -108,6 +108,26 @@ fn log_sum_exp(q: &[f64], weights: &mut [f64]) -> f64 {
     m + rest.ln_1p()
 }
 
+/// A policy's softmax: `out = exp(x - lse)` with `lse = log sum exp x`
+/// (max-shifted, no clamping: probabilities sum to 1 to rounding); returns
+/// `lse`. An empty `x` returns negative infinity.
+pub fn softmax(x: &[f64], out: &mut [f64]) -> f64 {
+    debug_assert_eq!(x.len(), out.len(), "one output per input");
+    let m = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if !m.is_finite() {
+        return m;
+    }
+    let mut sum = 0.0;
+    for (o, &v) in out.iter_mut().zip(x) {
+        *o = (v - m).exp();
+        sum += *o;
+    }
+    for o in out.iter_mut() {
+        *o /= sum;
+    }
+    m + sum.ln()
+}
+
 /// The team mixer of a value-decomposition learner: [`Mixer`] with the
 /// log-sum-exp temperature `tau`.
 #[derive(Debug, Clone, Copy, PartialEq)]

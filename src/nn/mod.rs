@@ -20,6 +20,6 @@ pub mod mixer;
 pub mod mlp;
 pub mod optim;
 
-pub use mixer::{Mixer, TeamMixer};
+pub use mixer::{softmax, Mixer, TeamMixer};
 pub use mlp::{Mlp, MlpCache};
 pub use optim::{clip_grad_norm, Optimizer, OptimizerKind};

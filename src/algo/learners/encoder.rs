@@ -107,6 +107,71 @@ impl HistoryEncoder {
         }
     }
 
+    /// The network's output for every move from `p` (closed-neighbourhood
+    /// order) into `out` (cleared first), with the pre-activations of each
+    /// appended to `pre_out` if given: a policy's scores.
+    pub fn scores(
+        &self,
+        net: &Mlp,
+        g: &Graph,
+        p: NodeId,
+        z: &[f64],
+        out: &mut Vec<f64>,
+        mut pre_out: Option<&mut Vec<f64>>,
+    ) {
+        out.clear();
+        for &c in g.closed_neighbourhood(p) {
+            out.push(self.value(net, z, c as NodeId, pre_out.as_deref_mut()));
+        }
+    }
+
+    /// Adds into `grad` the gradient of `sum_k sum_m go[m] * out_m` where
+    /// transition `k` scored several moves: the moves of transition `k` are
+    /// entries `moves[k].0 .. moves[k].1` of `dests`, `go` and of `pre` (in
+    /// blocks of `hidden`); `pos[k]` is the robot's node at `k` (its history).
+    /// The gradient at the history projection of step `k` is the sum over
+    /// its moves. `dscratch` is scratch.
+    #[allow(clippy::too_many_arguments)]
+    pub fn backward_moves(
+        &self,
+        net: &Mlp,
+        pos: &[NodeId],
+        moves: &[(usize, usize)],
+        dests: &[NodeId],
+        pre: &[f64],
+        go: &[f64],
+        grad: &mut [f64],
+        dscratch: &mut Vec<f64>,
+    ) {
+        let h = net.hidden();
+        let l = moves.len();
+        if dscratch.len() < (l + 2) * h {
+            dscratch.resize((l + 2) * h, 0.0);
+        }
+        let (d_all, rest) = dscratch.split_at_mut(l * h);
+        let (acc, tmp) = rest.split_at_mut(h);
+        let tmp = &mut tmp[..h];
+        for (k, &(from, to)) in moves.iter().enumerate() {
+            let d = &mut d_all[k * h..(k + 1) * h];
+            d.iter_mut().for_each(|x| *x = 0.0);
+            for m in from..to {
+                net.backward_scalar_from_pre(&pre[m * h..(m + 1) * h], go[m], grad, tmp);
+                net.add_to_input_column(grad, self.n + dests[m], tmp);
+                for (x, &t) in d.iter_mut().zip(tmp.iter()) {
+                    *x += t;
+                }
+            }
+        }
+        acc.iter_mut().for_each(|a| *a = 0.0);
+        for k in (0..l).rev() {
+            let d = &d_all[k * h..(k + 1) * h];
+            for (a, &dk) in acc.iter_mut().zip(d) {
+                *a = dk + self.beta * *a;
+            }
+            net.add_to_input_column(grad, pos[k], acc);
+        }
+    }
+
     /// Each robot's greedy path from its start node, `t = 0..=t_max` (the
     /// deterministic policy of per-robot networks on this encoding).
     pub fn greedy_paths(

@@ -7,8 +7,10 @@
 //! - [`weights`]: the trained-policy artefact any learner writes and
 //!   `rmures eval` loads;
 //! - [`training`]: the learning log and curve CSV;
-//! - [`vdn`]: V2DN and VDN (value decomposition, paper Algorithm 1).
+//! - [`vdn`]: V2DN and VDN (value decomposition, paper Algorithm 1);
+//! - [`ce_pg`]: CE-PG (REINFORCE with a cross-entropy dispersion term).
 
+pub mod ce_pg;
 pub mod encoder;
 pub mod episode;
 pub mod training;

@@ -11,13 +11,17 @@ pub fn json_f64(x: f64) -> serde_json::Value {
         .unwrap_or(serde_json::Value::Null)
 }
 
-/// Per-epoch training figures.
-#[derive(Debug, Clone, Default, PartialEq)]
+/// Per-epoch training figures: the return and one learner-specific metric
+/// (value learners: the mean squared TD error; policy learners: the mean
+/// policy entropy).
+#[derive(Debug, Clone, PartialEq)]
 pub struct TrainingLog {
     /// Undiscounted team return of each epoch's episode.
     pub returns: Vec<f64>,
-    /// Mean squared TD error of each epoch's episode (before its update).
-    pub mean_squared_td_errors: Vec<f64>,
+    /// The metric's name: the curve CSV's third column.
+    pub metric_name: &'static str,
+    /// The metric of each epoch's episode (before its update).
+    pub metric: Vec<f64>,
     /// Robot-steps (team members times steps) of each episode.
     pub robot_steps: Vec<u32>,
 }
@@ -27,32 +31,48 @@ pub struct TrainingLog {
 pub struct TailMeans {
     /// Mean return.
     pub ret: f64,
-    /// Mean of the per-episode mean squared TD errors.
-    pub mean_squared_td_error: f64,
+    /// Mean of the per-episode metric.
+    pub metric: f64,
 }
 
 impl TrainingLog {
-    /// Means of the last `max(1, epochs / 10)` epochs (what
-    /// `final_mean_squared_td_error` and `final_return` report).
+    /// An empty log of `epochs` epochs whose metric is `metric_name`.
+    pub fn new(metric_name: &'static str, epochs: u64) -> Self {
+        let e = epochs as usize;
+        TrainingLog {
+            returns: Vec::with_capacity(e),
+            metric_name,
+            metric: Vec::with_capacity(e),
+            robot_steps: Vec::with_capacity(e),
+        }
+    }
+    /// Records one epoch.
+    pub fn push(&mut self, ret: f64, metric: f64, robot_steps: usize) {
+        self.returns.push(ret);
+        self.metric.push(metric);
+        self.robot_steps.push(robot_steps as u32);
+    }
+    /// Means of the last `max(1, epochs / 10)` epochs (what `final_return`
+    /// and `final_<metric>` report).
     pub fn tail_means(&self) -> TailMeans {
         let n = self.returns.len();
         let k = (n / 10).max(1).min(n);
         if k == 0 {
             return TailMeans {
                 ret: f64::NAN,
-                mean_squared_td_error: f64::NAN,
+                metric: f64::NAN,
             };
         }
         let mean = |v: &[f64]| v[n - k..].iter().sum::<f64>() / k as f64;
         TailMeans {
             ret: mean(&self.returns),
-            mean_squared_td_error: mean(&self.mean_squared_td_errors),
+            metric: mean(&self.metric),
         }
     }
-    /// CSV `epoch,return,mean_squared_td_error`: block means over `every`
-    /// epochs, `epoch` = the block's last epoch (1-based).
+    /// CSV `epoch,return,<metric>`: block means over `every` epochs,
+    /// `epoch` = the block's last epoch (1-based).
     pub fn curve_csv(&self, every: u64) -> String {
-        let mut out = String::from("epoch,return,mean_squared_td_error\n");
+        let mut out = format!("epoch,return,{}\n", self.metric_name);
         let every = every.max(1) as usize;
         let n = self.returns.len();
         let mut i = 0;
@@ -60,7 +80,7 @@ impl TrainingLog {
             let j = (i + every).min(n);
             let m = (j - i) as f64;
             let r = self.returns[i..j].iter().sum::<f64>() / m;
-            let e = self.mean_squared_td_errors[i..j].iter().sum::<f64>() / m;
+            let e = self.metric[i..j].iter().sum::<f64>() / m;
             let _ = writeln!(out, "{j},{r},{e}");
             i = j;
         }

@@ -192,10 +192,7 @@ impl Algorithm for LearnerAlgorithm {
         extras.insert("greedy_paths".into(), paths_to_json(s, &paths_raw));
         extras.insert("epochs".into(), self.params.epochs.into());
         let tail = log.tail_means();
-        extras.insert(
-            "final_mean_squared_td_error".into(),
-            json_f64(tail.mean_squared_td_error),
-        );
+        extras.insert("final_mean_squared_td_error".into(), json_f64(tail.metric));
         extras.insert("final_return".into(), json_f64(tail.ret));
         extras.insert("train_failures".into(), self.train_failures().into());
         if self.v2dn {
@@ -219,6 +216,7 @@ impl Algorithm for LearnerAlgorithm {
             policy: Policy::FixedPaths(paths),
             extras,
             artifacts,
+            exact_stand_in: None,
         })
     }
 }
@@ -411,19 +409,13 @@ impl<'a> Trainer<'a> {
 
     /// Runs every epoch; returns the log.
     pub fn train(&mut self) -> TrainingLog {
-        let mut log = TrainingLog::default();
-        let e = self.p.epochs as usize;
-        log.returns.reserve(e);
-        log.mean_squared_td_errors.reserve(e);
-        log.robot_steps.reserve(e);
+        let mut log = TrainingLog::new("mean_squared_td_error", self.p.epochs);
         for epoch in 0..self.p.epochs {
             let mut rng = stream(self.seed, self.cell_key, Purpose::Training, epoch);
             self.sample_episode(&mut rng, self.p.epsilon);
             let ret = self.traj().ret();
             let msq = self.update();
-            log.returns.push(ret);
-            log.mean_squared_td_errors.push(msq);
-            log.robot_steps.push(self.traj().robot_steps() as u32);
+            log.push(ret, msq, self.traj().robot_steps());
         }
         log
     }

@@ -86,6 +86,7 @@ impl Algorithm for AdaptivePlannerAlgorithm {
             policy: Policy::Controller(Box::new(Memoized::new(planner))),
             extras,
             artifacts: Vec::new(),
+            exact_stand_in: None,
         })
     }
 }

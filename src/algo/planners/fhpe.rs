@@ -92,6 +92,7 @@ impl Algorithm for Fhpe {
             policy: Policy::Controller(Box::new(planner)),
             extras,
             artifacts: Vec::new(),
+            exact_stand_in: None,
         })
     }
 }

@@ -220,6 +220,7 @@ impl Algorithm for MilpAlgorithm {
             policy: Policy::Controller(Box::new(planner)),
             extras,
             artifacts: Vec::new(),
+            exact_stand_in: None,
         })
     }
 }

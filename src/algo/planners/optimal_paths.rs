@@ -195,6 +195,7 @@ impl Algorithm for OptimalPaths {
             policy: Policy::FixedPaths(paths),
             extras,
             artifacts: Vec::new(),
+            exact_stand_in: None,
         })
     }
 }

@@ -147,6 +147,7 @@ impl Algorithm for ResilientPlanner {
             policy: Policy::FixedPaths(paths),
             extras,
             artifacts: Vec::new(),
+            exact_stand_in: None,
         })
     }
 }
