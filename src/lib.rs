@@ -13,7 +13,8 @@
 //! - [`exact`]: exact evaluation of fixed paths;
 //! - [`algo`]: the [`algo::Algorithm`] trait and the searchers;
 //! - [`nn`]: small MLPs with hand-written backprop, mixers, optimizers;
-//! - [`runner`] and [`report`]: running an experiment and writing its files.
+//! - [`runner`] and [`report`]: running an experiment and writing its files;
+//! - [`figures`]: `rmures report`, figures and a page from run directories.
 //!
 //! ```
 //! let yaml = r#"
@@ -39,6 +40,7 @@ pub mod algo;
 pub mod bench;
 pub mod config;
 pub mod exact;
+pub mod figures;
 pub mod graph;
 pub mod label;
 pub mod model;

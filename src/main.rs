@@ -29,7 +29,8 @@ const EXAMPLES: &str = "Examples:
   rmures graph office --dot > office.dot
   rmures eval runs/fig4_toy_learners/cell000-weights.json experiments/quickstart.yaml
   rmures bench --what all
-  rmures compare docs/results/planners/table2_planners_*";
+  rmures compare docs/results/planners/table2_planners_*
+  rmures report docs/results/planners/table2_planners_* --out report";
 
 #[derive(Subcommand)]
 enum Command {
@@ -96,6 +97,42 @@ enum Command {
         /// `<!-- rmures compare: end -->` lines (e.g. docs/results.md).
         #[arg(long, value_name = "FILE")]
         into: Option<PathBuf>,
+    },
+    /// Draw a run's figures (SVG) and a page that shows them: DIR/index.html.
+    ///
+    /// From run directories (or their results.json files), one cell or whole
+    /// tables with several seeds; several runs are drawn side by side (cells
+    /// of one algorithm and setting with different seeds are averaged, bars
+    /// giving min-max). Figures: RS against rho and against team size N (with
+    /// the paper's published points where it has them), learning curves of
+    /// v2dn/vdn runs (their cellNNN-learning_curve.csv), each robot's greedy
+    /// path on the search graph; the page adds the `rmures compare` tables.
+    /// It opens from disk with no network; the same inputs give the same bytes.
+    /// See docs/report.md.
+    #[command(after_help = "Example:
+  rmures run experiments/quickstart.yaml --out runs/quickstart
+  rmures report runs/quickstart --out runs/quickstart/report
+  # then open runs/quickstart/report/index.html in a browser
+
+  # every Table II planner beside the three learner seeds:
+  rmures report docs/results/planners/table2_planners_* docs/results/learners/table2_learners*.json --out report")]
+    Report {
+        /// Run directories written by `rmures run`, or results.json files.
+        #[arg(required = true, value_name = "RUN")]
+        runs: Vec<PathBuf>,
+        /// Where to write index.html and the SVGs (created if needed; figures
+        /// of an earlier report there that this one does not make are removed).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// A failure-free run of k = 1..N robots: adds the alive-set floor to
+        /// the Table II comparison (as `compare --floor`).
+        #[arg(long, value_name = "RESULTS")]
+        floor: Option<PathBuf>,
+        /// Which settings get a path drawing: `auto` (every setting on graphs of
+        /// at most 30 nodes, else one per graph and failure model: most robots,
+        /// least rho), `all`, or `none`.
+        #[arg(long, value_name = "WHICH", default_value = "auto")]
+        paths: rmures::figures::PathSelection,
     },
     /// Measure speed and print figures: the engine (Monte Carlo and exact
     /// evaluation on MUSEUM), the planners, and learner training.
@@ -276,6 +313,21 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 }
                 None => print!("{tables}"),
             }
+            Ok(())
+        }
+        Command::Report {
+            runs,
+            out,
+            floor,
+            paths,
+        } => {
+            let opts = rmures::figures::Options { out, floor, paths };
+            let files = rmures::figures::report(&runs, &opts)?;
+            eprintln!(
+                "wrote {} files; open {}",
+                files.len(),
+                opts.out.join("index.html").display()
+            );
             Ok(())
         }
         Command::Bench {

@@ -151,17 +151,32 @@ pub fn write_run(dir: &Path, exp: &Experiment, out: &RunOutput) -> anyhow::Resul
     for (cell, a) in &out.artifacts {
         files.push((format!("cell{cell:03}-{}", a.file_name), a.contents.clone()));
     }
-    // write everything to temporary names first, then rename into place
-    let mut written = Vec::new();
-    for (name, bytes) in &files {
-        let tmp = dir.join(format!(".{name}.partial"));
-        std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
-        written.push((tmp, dir.join(name)));
+    write_files(dir, &files)
+}
+
+/// Writes `files` (name, bytes) into the existing directory `dir`: all to
+/// temporary names first, then each renamed into place, so a failed write
+/// leaves no half-written file (and removes its temporary files).
+pub fn write_files(dir: &Path, files: &[(String, Vec<u8>)]) -> anyhow::Result<Vec<PathBuf>> {
+    let mut written: Vec<(PathBuf, PathBuf)> = Vec::new();
+    let result = (|| {
+        for (name, bytes) in files {
+            let tmp = dir.join(format!(".{name}.partial"));
+            written.push((tmp.clone(), dir.join(name)));
+            std::fs::write(&tmp, bytes)
+                .with_context(|| format!("cannot write {}", tmp.display()))?;
+        }
+        for (tmp, fin) in &written {
+            std::fs::rename(tmp, fin).with_context(|| format!("cannot write {}", fin.display()))?;
+        }
+        Ok(())
+    })();
+    if result.is_err() {
+        for (tmp, _) in &written {
+            let _ = std::fs::remove_file(tmp);
+        }
     }
-    for (tmp, fin) in &written {
-        std::fs::rename(tmp, fin).with_context(|| format!("cannot write {}", fin.display()))?;
-    }
-    Ok(written.into_iter().map(|(_, f)| f).collect())
+    result.map(|()| written.into_iter().map(|(_, f)| f).collect())
 }
 
 fn f3(v: Option<f64>) -> String {
