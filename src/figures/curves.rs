@@ -152,7 +152,7 @@ fn figure(
             }
         })
         .collect();
-    let width = 2 * PANEL_W;
+    let width = figure_width(2 * PANEL_W, &title);
     let legend_h = legend_height(&legend, width as i32) as u32;
     let head = 48u32;
     let height = head + legend_h + PANEL_H;
@@ -164,7 +164,7 @@ fn figure(
         super::rs_plots::draw_note(&n, note)?;
         let (leg, grid) = rest.split_vertically(legend_h);
         draw_legend(&leg, &legend)?;
-        let (left, right) = grid.split_horizontally(PANEL_W);
+        let (left, right) = grid.split_horizontally(width / 2);
         draw_panel(
             &left,
             "Team return per episode",
@@ -201,6 +201,15 @@ fn figure(
         caption,
         svg,
     })
+}
+
+/// An epoch tick: `50k` from ten thousand on, else the number.
+fn epoch_label(v: f64, digits: usize) -> String {
+    if v.abs() >= 10_000.0 {
+        format!("{}k", tick(v / 1000.0, 1))
+    } else {
+        tick(v, digits)
+    }
 }
 
 /// The smallest positive figure a log axis shows (a TD error of 0 is drawn there).
@@ -270,7 +279,7 @@ where
         .y_label_area_size(64)
         .build_cartesian_2d(Ticked::new(0.0, x1, xt), Ticked::new(lo, hi, yt))
         .map_err(draw_err)?;
-    let xf = move |v: &f64| tick(*v, xd);
+    let xf = move |v: &f64| epoch_label(*v, xd);
     let yf = move |v: &f64| {
         if log {
             log_label(10f64.powf(*v))
@@ -350,6 +359,13 @@ mod tests {
         // blocks of 5: epochs 100..=500 average 300
         assert_eq!(b.ret[0].0, 300.0);
         assert_eq!(*b.epoch.last().unwrap(), 100_000.0);
+    }
+
+    #[test]
+    fn epochs_read_in_thousands() {
+        assert_eq!(epoch_label(150_000.0, 0), "150k");
+        assert_eq!(epoch_label(12_500.0, 0), "12.5k");
+        assert_eq!(epoch_label(5_000.0, 0), "5000");
     }
 
     #[test]

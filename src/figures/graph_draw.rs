@@ -22,6 +22,8 @@ use std::collections::{BTreeMap, BTreeSet};
 /// Graphs with at most this many nodes count as small: bigger nodes and
 /// labels, and every setting drawn under [`PathSelection::Auto`].
 pub const SMALL: usize = 30;
+/// Height of a panel's two title lines, pixels.
+const TOP: i32 = 42;
 /// Graphs with more nodes than this are not drawn.
 pub const MAX_DRAWN: usize = 400;
 
@@ -158,10 +160,24 @@ fn figure(
     notes: &mut Vec<String>,
 ) -> anyhow::Result<Figure> {
     let small = g.num_nodes() <= SMALL;
-    let (pw, ph, cols) = if small { (320, 250, 3) } else { (480, 430, 2) };
+    let (pw, cols) = if small { (320u32, 3) } else { (480u32, 2) };
     let cols = panels.len().clamp(1, cols);
     let rows = panels.len().div_ceil(cols).max(1);
-    let width = cols as u32 * pw;
+    let title = format!(
+        "Greedy paths: {}, {}",
+        setting.describe(),
+        setting.group.failures.title()
+    );
+    let width = figure_width(cols as u32 * pw, &title);
+    // as tall as the layout needs at the panel's width
+    let ph = {
+        let (x0, x1, y0, y1) = bounds(pos);
+        let aspect = if x1 > x0 { (y1 - y0) / (x1 - x0) } else { 1.0 };
+        let margin = if small { 40.0 } else { 22.0 };
+        let inner = (width / cols as u32) as f64 - 2.0 * margin;
+        let h = TOP as f64 + 2.0 * margin + aspect * inner;
+        h.clamp(if small { 150.0 } else { 300.0 }, 520.0).round() as u32
+    };
     let robots = panels
         .iter()
         .filter_map(|e| e.cell.greedy_paths.as_ref().map(Vec::len))
@@ -184,11 +200,6 @@ fn figure(
     let legend_h = legend_height(&legend, width as i32) as u32;
     let head = 48u32;
     let height = head + legend_h + rows as u32 * ph;
-    let title = format!(
-        "Greedy paths: {}, {}",
-        setting.describe(),
-        setting.group.failures.title()
-    );
     // node ids of every path, unknown labels reported
     let mut paths: Vec<Vec<Vec<usize>>> = Vec::new();
     for e in panels {
@@ -212,8 +223,14 @@ fn figure(
         paths.push(ps);
     }
     let note = format!(
-        "{} steps (t_max); the layout is computed (the building has no coordinates)",
-        setting.t_max
+        "paths of t_max = {} step{}; {}",
+        setting.t_max,
+        if setting.t_max == 1 { "" } else { "s" },
+        if generator_graph(g) {
+            "nodes at the generator's coordinates"
+        } else {
+            "node positions: a deterministic layout of the hop distances (the graph has no coordinates)"
+        }
     );
     let svg = render_svg((width, height), &title, |root| {
         let (top, rest) = root.split_vertically(head);
@@ -245,30 +262,45 @@ fn figure(
     })
 }
 
+/// The layout's extent: min x, max x, min y, max y.
+fn bounds(pos: &[(f64, f64)]) -> (f64, f64, f64, f64) {
+    pos.iter().fold(
+        (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ),
+        |(a, b, c, d), p| (a.min(p.0), b.max(p.0), c.min(p.1), d.max(p.1)),
+    )
+}
+
 fn generator_graph(g: &Graph) -> bool {
     g.name().starts_with("grid") || g.name().starts_with("line")
 }
 
-fn panel_title(e: &Entry) -> String {
-    let mut t = e.series.clone();
+/// A panel's two title lines: the series, then seed and figure.
+fn panel_title(e: &Entry) -> (String, String) {
+    let mut t = String::new();
     if let Some(s) = e.cell.seed {
-        t.push_str(&format!(", seed {s}"));
+        t.push_str(&format!("seed {s}: "));
     }
     let what = match e.setting.group.quantity {
         Quantity::Rs => "RS",
         Quantity::Caught => "caught",
         Quantity::Capture => "P(capture)",
     };
-    t.push_str(&format!(": {what} {:.3}", e.value));
-    if let Some(h) = e.ci {
-        t.push_str(&format!(" ± {}", num((h * 1000.0).round() / 1000.0)));
+    t.push_str(&format!("{what} {:.3}", e.value));
+    match e.ci {
+        Some(h) => t.push_str(&format!(" ± {} (95 %)", num((h * 1000.0).round() / 1000.0))),
+        None => t.push_str(" (exact)"),
     }
-    t
+    (e.series.clone(), t)
 }
 
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    title: &str,
+    title: &(String, String),
     g: &Graph,
     pos: &[(f64, f64)],
     paths: &[Vec<usize>],
@@ -280,28 +312,26 @@ where
     let (w, h) = area.dim_in_pixel();
     let (w, h) = (w as f64, h as f64);
     area.draw(&Text::new(
-        title.to_string(),
-        (10, 12),
+        title.0.clone(),
+        (10, 11),
         text(PANEL_TITLE, BLACK).pos(Pos::new(HPos::Left, VPos::Center)),
     ))
     .map_err(draw_err)?;
+    area.draw(&Text::new(
+        title.1.clone(),
+        (10, 29),
+        text(LABEL, DARK).pos(Pos::new(HPos::Left, VPos::Center)),
+    ))
+    .map_err(draw_err)?;
     area.draw(&Rectangle::new(
-        [(2, 24), (w as i32 - 3, h as i32 - 3)],
+        [(2, TOP - 2), (w as i32 - 3, h as i32 - 3)],
         GREY.mix(0.6),
     ))
     .map_err(draw_err)?;
     // fit the layout in the box below the title, keeping its aspect ratio
     let margin = if small { 40.0 } else { 22.0 };
-    let (x0, x1, y0, y1) = pos.iter().fold(
-        (
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-        ),
-        |(a, b, c, d), p| (a.min(p.0), b.max(p.0), c.min(p.1), d.max(p.1)),
-    );
-    let (bw, bh) = (w - 2.0 * margin, h - 26.0 - 2.0 * margin);
+    let (x0, x1, y0, y1) = bounds(pos);
+    let (bw, bh) = (w - 2.0 * margin, h - TOP as f64 - 2.0 * margin);
     let sx = if x1 > x0 {
         bw / (x1 - x0)
     } else {
@@ -325,7 +355,7 @@ where
         .map(|p| {
             (
                 w / 2.0 + (p.0 - cx) * s,
-                26.0 + margin + bh / 2.0 + (p.1 - cy) * s,
+                TOP as f64 + margin + bh / 2.0 + (p.1 - cy) * s,
             )
         })
         .collect();

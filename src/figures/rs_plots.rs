@@ -74,11 +74,14 @@ pub fn figures(
     let mut out = Vec::new();
     for (group, members) in groups {
         let bases: BTreeSet<&str> = members.iter().map(|e| style::base(&e.series)).collect();
+        let overlay = matches!(group.quantity, Quantity::Rs | Quantity::Caught);
+        // the paper's tables that have figures for these cells
         let tables: BTreeSet<Table> = members
             .iter()
-            .filter_map(|e| e.paper.as_ref().map(|k| k.0))
+            .filter_map(|e| e.paper.as_ref())
+            .filter(|k| overlay && !paper::paper_figures(k).is_empty())
+            .map(|k| k.0)
             .collect();
-        let overlay = matches!(group.quantity, Quantity::Rs | Quantity::Caught);
         let wanted = |alg: &str| overlay && (alg == "v2dn" || bases.contains(alg));
         // panels by (graph, N, t_max) with x = ρ, and by (graph, ρ) with x = N
         let mut by_rho: BTreeMap<(String, usize, u32), PanelData> = BTreeMap::new();
@@ -259,7 +262,7 @@ fn figure(
 ) -> anyhow::Result<Figure> {
     let cols = panels.len().clamp(1, COLS);
     let rows = panels.len().div_ceil(cols).max(1);
-    let width = cols as u32 * PANEL_W;
+    let width = figure_width(cols as u32 * PANEL_W, title);
     let mut legend: Vec<LegendItem> = Vec::new();
     let mut seen = BTreeSet::new();
     for p in panels {
@@ -309,7 +312,7 @@ fn figure(
         draw_legend(&leg, &legend)?;
         let areas = grid.split_evenly((rows, cols));
         for (p, area) in panels.iter().zip(&areas) {
-            draw_panel(area, p, &x_label, group.quantity.axis(), axis, palette)?;
+            draw_panel(area, p, &x_label, group.quantity, axis, palette)?;
         }
         Ok(())
     })?;
@@ -373,7 +376,7 @@ fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &Panel,
     x_label: &str,
-    y_label: &str,
+    quantity: Quantity,
     axis: Axis,
     palette: &Colours,
 ) -> anyhow::Result<()>
@@ -417,12 +420,24 @@ where
                 .flat_map(|(_, pts)| pts.iter().map(|(_, y)| *y)),
         )
         .fold(0.0f64, f64::max);
-    let ymin = p
+    let low = p
         .ours
         .iter()
         .flat_map(|(_, pts)| pts.iter().map(|(_, pt)| pt.lo))
-        .fold(0.0f64, f64::min);
-    let top = if ymax > 0.0 { ymax * 1.08 } else { 1.0 };
+        .chain(
+            p.paper
+                .iter()
+                .flat_map(|(_, pts)| pts.iter().map(|(_, y)| *y)),
+        )
+        .fold(f64::INFINITY, f64::min);
+    // RS and targets caught from 0, so magnitudes compare; a probability
+    // around its values (the differences are the point), within 0..1
+    let (ymin, top) = if quantity == Quantity::Capture && low.is_finite() {
+        let pad = ((ymax - low) * 0.1).max(0.02);
+        ((low - pad).max(0.0), (ymax + pad).min(1.0))
+    } else {
+        (low.min(0.0), if ymax > 0.0 { ymax * 1.08 } else { 1.0 })
+    };
     let (yt, yd) = nice_ticks(ymin, top, 5);
     let (xt, xd) = x_ticks(&xs, x0, x1, axis == Axis::TeamSize);
     let mut chart = ChartBuilder::on(area)
@@ -438,7 +453,7 @@ where
     chart
         .configure_mesh()
         .x_desc(x_label)
-        .y_desc(y_label)
+        .y_desc(quantity.axis())
         .label_style(text(TICK, DARK))
         .axis_desc_style(text(LABEL, DARK))
         .bold_line_style(BLACK.mix(0.1))
@@ -464,7 +479,7 @@ where
         }
     }
     let k = p.ours.len();
-    let dodge_step = (x1 - x0) * 0.012;
+    let dodge_step = (x1 - x0) * 0.007;
     for (i, (s, pts)) in p.ours.iter().enumerate() {
         let look = palette.look(s);
         let dx = (i as f64 - (k as f64 - 1.0) / 2.0) * dodge_step;

@@ -340,57 +340,67 @@ fn short_name(key: &str) -> &str {
 }
 
 /// The series name of every cell of `runs` (`out[run][cell]`): the
-/// algorithm, then the sweep values in which its cells differ (`v2dn (τ=10)`),
+/// algorithm, then the sweep values in which its cells of the same setting
+/// differ (`v2dn (τ=10)`),
 /// then, only if cells of the same name, setting and seed come from
 /// different runs, the run's short name (`milp [checks]`).
 pub fn series_names(runs: &[Run]) -> Vec<Vec<String>> {
-    // leaf values per algorithm, to keep only the ones that vary
-    let mut values: BTreeMap<&str, BTreeMap<String, BTreeSet<Option<String>>>> = BTreeMap::new();
-    let all: Vec<Vec<BTreeMap<String, String>>> = runs
+    type Leaves = BTreeMap<String, String>;
+    let all: Vec<Vec<(Setting, Leaves)>> = runs
         .iter()
-        .map(|r| r.cells.iter().map(|c| leaves(&c.sweep)).collect())
+        .map(|r| {
+            r.cells
+                .iter()
+                .map(|c| (setting_of(c).0, leaves(&c.sweep)))
+                .collect()
+        })
         .collect();
-    for (r, run) in runs.iter().enumerate() {
-        for (c, cell) in run.cells.iter().enumerate() {
-            let m = values.entry(cell.algorithm.as_str()).or_default();
-            for k in all[r][c].keys() {
-                m.entry(k.clone()).or_default();
-            }
+    // per algorithm and setting, the values each sweep leaf takes (absent
+    // counts as a value): a leaf names variants where it varies
+    let mut values: BTreeMap<(&str, &Setting), BTreeMap<&str, BTreeSet<Option<&str>>>> =
+        BTreeMap::new();
+    let cells = || {
+        runs.iter().enumerate().flat_map(|(r, run)| {
+            run.cells
+                .iter()
+                .enumerate()
+                .map(move |(c, cell)| (r, c, cell))
+        })
+    };
+    for (r, c, cell) in cells() {
+        let m = values.entry((&cell.algorithm, &all[r][c].0)).or_default();
+        for k in all[r][c].1.keys() {
+            m.entry(k).or_default();
         }
     }
-    for (r, run) in runs.iter().enumerate() {
-        for (c, cell) in run.cells.iter().enumerate() {
-            for (k, set) in values
-                .get_mut(cell.algorithm.as_str())
-                .into_iter()
-                .flatten()
-            {
-                set.insert(all[r][c].get(k).cloned());
-            }
+    for (r, c, cell) in cells() {
+        let (setting, leaves) = &all[r][c];
+        for (k, set) in values
+            .get_mut(&(cell.algorithm.as_str(), setting))
+            .into_iter()
+            .flatten()
+        {
+            set.insert(leaves.get(*k).map(String::as_str));
         }
     }
     let mut names: Vec<Vec<String>> = runs
         .iter()
-        .enumerate()
-        .map(|(r, run)| {
-            run.cells
-                .iter()
-                .enumerate()
-                .map(|(c, cell)| {
-                    let varying: Vec<String> = all[r][c]
-                        .iter()
-                        .filter(|(k, _)| values[cell.algorithm.as_str()][*k].len() > 1)
-                        .map(|(k, v)| format!("{}={v}", short_name(k)))
-                        .collect();
-                    if varying.is_empty() {
-                        cell.algorithm.clone()
-                    } else {
-                        format!("{} ({})", cell.algorithm, varying.join(", "))
-                    }
-                })
-                .collect()
-        })
+        .map(|r| Vec::with_capacity(r.cells.len()))
         .collect();
+    for (r, c, cell) in cells() {
+        let (setting, leaves) = &all[r][c];
+        let seen = &values[&(cell.algorithm.as_str(), setting)];
+        let varying: Vec<String> = leaves
+            .iter()
+            .filter(|(k, _)| seen[k.as_str()].len() > 1)
+            .map(|(k, v)| format!("{}={v}", short_name(k)))
+            .collect();
+        names[r].push(if varying.is_empty() {
+            cell.algorithm.clone()
+        } else {
+            format!("{} ({})", cell.algorithm, varying.join(", "))
+        });
+    }
     // the same name, setting and seed in two runs: not seeds of one series
     let mut owners: BTreeMap<(String, Setting, Option<u64>), BTreeSet<usize>> = BTreeMap::new();
     for (r, run) in runs.iter().enumerate() {
@@ -443,9 +453,10 @@ fn capture_of(c: &Cell) -> Option<(f64, Option<f64>)> {
     Some((p, Some(1.96 * (p * (1.0 - p) / n.max(1.0)).sqrt())))
 }
 
-/// Every cell of `runs`, placed, in input order. A group of cells whose RS
-/// is all the same (every plan takes `t_max` steps, as with `t_max = 1`)
-/// shows the capture probability instead, when that varies.
+/// Every cell of `runs`, placed, in input order. Cells of one failure
+/// model, graph, N and `t_max` whose RS is all the same (every plan takes
+/// `t_max` steps, as with `t_max = 1`) show the capture probability
+/// instead, when that varies.
 pub fn entries(runs: &[Run]) -> Vec<Entry<'_>> {
     let names = series_names(runs);
     let mut out = Vec::new();
@@ -464,10 +475,15 @@ pub fn entries(runs: &[Run]) -> Vec<Entry<'_>> {
             });
         }
     }
-    let mut groups: BTreeMap<Group, Vec<usize>> = BTreeMap::new();
+    // by panel of the RS-against-rho figure: failure model, graph, N, t_max
+    let mut groups: BTreeMap<(Group, String, usize, u32), Vec<usize>> = BTreeMap::new();
     for (i, e) in out.iter().enumerate() {
-        if e.setting.group.quantity == Quantity::Rs {
-            groups.entry(e.setting.group.clone()).or_default().push(i);
+        let s = &e.setting;
+        if s.group.quantity == Quantity::Rs {
+            groups
+                .entry((s.group.clone(), s.graph.clone(), s.robots, s.t_max))
+                .or_default()
+                .push(i);
         }
     }
     for members in groups.values() {
@@ -571,8 +587,41 @@ pub fn series_order<'a>(names: impl IntoIterator<Item = &'a str>) -> Vec<String>
             .unwrap_or(usize::MAX)
     };
     let mut v: Vec<String> = set.into_iter().map(String::from).collect();
-    v.sort_by(|a, b| rank(a).cmp(&rank(b)).then_with(|| a.cmp(b)));
+    v.sort_by(|a, b| {
+        rank(a)
+            .cmp(&rank(b))
+            .then_with(|| natural(a).cmp(&natural(b)))
+            .then_with(|| a.cmp(b))
+    });
     v
+}
+
+/// A sort key that orders numbers inside names by value (`τ=30` before `τ=100`).
+fn natural(s: &str) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    let mut text = String::new();
+    let mut digits = String::new();
+    for c in s.chars() {
+        if c.is_ascii_digit() || (c == '.' && !digits.is_empty()) {
+            digits.push(c);
+        } else {
+            if !digits.is_empty() {
+                out.push((std::mem::take(&mut text), padded(&digits)));
+                digits.clear();
+            }
+            text.push(c);
+        }
+    }
+    out.push((text, padded(&digits)));
+    out
+}
+
+/// A non-negative number as text that sorts by value.
+fn padded(digits: &str) -> String {
+    match digits.parse::<f64>() {
+        Ok(v) => format!("{v:030.9}"),
+        Err(_) => String::new(),
+    }
 }
 
 #[cfg(test)]
@@ -618,7 +667,10 @@ mod tests {
 
     #[test]
     fn known_algorithms_come_first_in_a_fixed_order() {
-        let v = series_order(["zeta", "vdn", "v2dn (τ=10)", "v2dn", "fhpe"]);
-        assert_eq!(v, ["v2dn", "v2dn (τ=10)", "vdn", "fhpe", "zeta"]);
+        let v = series_order(["zeta", "vdn", "v2dn (τ=100)", "v2dn (τ=30)", "v2dn", "fhpe"]);
+        assert_eq!(
+            v,
+            ["v2dn", "v2dn (τ=30)", "v2dn (τ=100)", "vdn", "fhpe", "zeta"]
+        );
     }
 }

@@ -342,6 +342,18 @@ where
     Ok(())
 }
 
+/// The narrowest a figure is, pixels.
+pub const MIN_WIDTH: u32 = 680;
+/// The widest a figure is made to fit its title, pixels.
+pub const MAX_WIDTH: u32 = 1020;
+
+/// A figure's width: its panels' width, widened (up to [`MAX_WIDTH`]) to
+/// [`MIN_WIDTH`] and to fit `title`.
+pub fn figure_width(panels: u32, title: &str) -> u32 {
+    let need = (text_width(title, TITLE) + 28).max(0) as u32;
+    panels.max(MIN_WIDTH).max(need.min(MAX_WIDTH))
+}
+
 /// Draws a figure title, left-aligned, in a strip.
 pub fn draw_title<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
