@@ -357,8 +357,9 @@ pub fn series_names(runs: &[Run]) -> Vec<Vec<String>> {
         .collect();
     // per algorithm and setting, the values each sweep leaf takes (absent
     // counts as a value): a leaf names variants where it varies
-    let mut values: BTreeMap<(&str, &Setting), BTreeMap<&str, BTreeSet<Option<&str>>>> =
-        BTreeMap::new();
+    // leaf -> the values it takes
+    type Seen<'a> = BTreeMap<&'a str, BTreeSet<Option<&'a str>>>;
+    let mut values: BTreeMap<(&str, &Setting), Seen> = BTreeMap::new();
     let cells = || {
         runs.iter().enumerate().flat_map(|(r, run)| {
             run.cells
