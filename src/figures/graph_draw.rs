@@ -405,7 +405,7 @@ where
     let label_style = if small {
         text(LABEL, BLACK).pos(Pos::new(HPos::Center, VPos::Center))
     } else {
-        text(11.5, DARK).pos(Pos::new(HPos::Left, VPos::Bottom))
+        text(font_px(9.5), DARK).pos(Pos::new(HPos::Left, VPos::Bottom))
     };
     for (v, p) in px.iter().enumerate() {
         let (x, y) = ip(*p);
@@ -432,7 +432,8 @@ where
         area.draw(&Text::new(
             (r + 1).to_string(),
             at,
-            text(if small { 14.0 } else { 12.0 }, WHITE).pos(Pos::new(HPos::Center, VPos::Center)),
+            text(if small { font_px(11.0) } else { font_px(10.0) }, WHITE)
+                .pos(Pos::new(HPos::Center, VPos::Center)),
         ))
         .map_err(draw_err)?;
         *k += 1;

@@ -7,7 +7,7 @@
 //! the same bytes.
 
 use super::load::Run;
-use super::series::{aggregate, num, rho_of, Entry, Spread};
+use super::series::{aggregate, num, rho_of, Entry, Group, Spread};
 use super::style::escape;
 use super::{Figure, Section};
 use std::collections::BTreeMap;
@@ -123,45 +123,61 @@ fn inline(s: &str) -> String {
 
 /// The table of every plotted point: one row per series and setting.
 fn points_table(entries: &[Entry], order: &[String]) -> String {
-    type Row = (String, usize, Option<i64>, u32, usize);
+    type Row = (String, usize, Option<i64>, u32);
     type Values = Vec<(f64, Option<f64>)>;
-    let rank = |s: &str| order.iter().position(|o| o == s).unwrap_or(usize::MAX);
-    let mut rows: BTreeMap<(super::series::Group, Row), Values> = BTreeMap::new();
-    let mut names: BTreeMap<usize, String> = BTreeMap::new();
+    // per group: rows of settings, a column per series
+    let mut groups: BTreeMap<&Group, BTreeMap<Row, BTreeMap<&str, Values>>> = BTreeMap::new();
     for e in entries {
         let s = &e.setting;
-        let r = rank(&e.series);
-        names.insert(r, e.series.clone());
-        rows.entry((
-            s.group.clone(),
-            (s.graph.to_uppercase(), s.robots, s.rho, s.t_max, r),
-        ))
-        .or_default()
-        .push((e.value, e.ci));
+        groups
+            .entry(&s.group)
+            .or_default()
+            .entry((s.graph.to_uppercase(), s.robots, s.rho, s.t_max))
+            .or_default()
+            .entry(e.series.as_str())
+            .or_default()
+            .push((e.value, e.ci));
     }
-    let mut out = String::from(
-        "<table>\n<tr><th>failures</th><th>graph</th><th>N</th><th>ρ</th><th>t_max</th><th>series</th><th>quantity</th><th>cells</th><th>mean</th><th>bar</th></tr>\n",
-    );
-    for ((group, (graph, n, rho, t_max, r)), values) in &rows {
-        let Some(p) = aggregate(values) else { continue };
-        let bar = match p.spread {
-            Spread::Exact => "exact".to_string(),
-            Spread::Ci95 => format!("±{:.3} (95 %)", (p.hi - p.lo) / 2.0),
-            Spread::MinMax => format!("{:.3}-{:.3} (min-max)", p.lo, p.hi),
-        };
+    let mut out = String::new();
+    for (group, rows) in groups {
+        let cols: Vec<&String> = order
+            .iter()
+            .filter(|s| rows.values().any(|r| r.contains_key(s.as_str())))
+            .collect();
         let _ = writeln!(
             out,
-            "<tr><td>{}</td><td>{}</td><td>{n}</td><td>{}</td><td>{t_max}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.3}</td><td>{bar}</td></tr>",
+            "<h3>{}: {}</h3>\n<table>\n<tr><th>graph</th><th>N</th><th>ρ</th><th>t_max</th>{}</tr>",
             escape(&group.title()),
-            escape(graph),
-            rho.map(|r| num(rho_of(r))).unwrap_or_else(|| "-".into()),
-            escape(names.get(r).map(String::as_str).unwrap_or("")),
             escape(group.quantity.axis()),
-            p.n,
-            p.mean,
+            cols.iter()
+                .map(|c| format!("<th>{}</th>", escape(c)))
+                .collect::<String>()
         );
+        for ((graph, n, rho, t_max), series) in &rows {
+            let _ = write!(
+                out,
+                "<tr><td>{}</td><td>{n}</td><td>{}</td><td>{t_max}</td>",
+                escape(graph),
+                rho.map(|r| num(rho_of(r))).unwrap_or_else(|| "-".into()),
+            );
+            for c in &cols {
+                let cell = series
+                    .get(c.as_str())
+                    .and_then(|v| aggregate(v))
+                    .map(|p| match p.spread {
+                        Spread::Exact => format!("{:.3}", p.mean),
+                        Spread::Ci95 => format!("{:.3} ±{:.3}", p.mean, (p.hi - p.lo) / 2.0),
+                        Spread::MinMax => {
+                            format!("{:.3} ({:.3}-{:.3}, {} seeds)", p.mean, p.lo, p.hi, p.n)
+                        }
+                    })
+                    .unwrap_or_else(|| "-".into());
+                let _ = write!(out, "<td>{cell}</td>");
+            }
+            out.push_str("</tr>\n");
+        }
+        out.push_str("</table>\n");
     }
-    out.push_str("</table>\n");
     out
 }
 
@@ -182,11 +198,17 @@ pub fn page(
     let cells: usize = runs.iter().map(|r| r.cells.len()).sum();
     let _ = writeln!(
         h,
-        "<p>{} run{}, {cells} cell{}. RS is the resiliency score E[T] / t_max of the R-FAC paper (Guo et al., IEEE T-RO): the expected capture time over the horizon, smaller is better; exact where the run evaluated the policy exactly, else Monte Carlo.</p>\n<ul>",
+        "<p>{} run{}, {cells} cell{}. RS is the resiliency score E[T] / t_max of the R-FAC paper (Guo et al., IEEE T-RO): the expected capture time over the horizon, smaller is better; exact where the run evaluated the policy exactly, else Monte Carlo.</p>",
         runs.len(),
         if runs.len() == 1 { "" } else { "s" },
         if cells == 1 { "" } else { "s" }
     );
+    // a long list of inputs folds away (no script: <details>)
+    let fold = runs.len() > 6;
+    if fold {
+        let _ = writeln!(h, "<details><summary>The {} inputs</summary>", runs.len());
+    }
+    h.push_str("<ul>\n");
     for r in runs {
         let curves = r.cells.iter().filter(|c| c.curve.is_some()).count();
         let _ = writeln!(
@@ -206,7 +228,11 @@ pub fn page(
             }
         );
     }
-    h.push_str("</ul>\n<nav><h2>Contents</h2>\n<ul>\n");
+    h.push_str("</ul>\n");
+    if fold {
+        h.push_str("</details>\n");
+    }
+    h.push_str("<nav><h2>Contents</h2>\n<ul>\n");
     if compare.is_some() {
         h.push_str("<li><a href=\"#paper\">Against the paper's tables</a></li>\n");
     }
@@ -259,7 +285,7 @@ pub fn page(
         }
         h.push_str("</section>\n");
     }
-    h.push_str("<section id=\"numbers\">\n<h2>The plotted numbers</h2>\n<p>Every point of the figures: the mean over a series' cells (seeds) in one setting, and what its bar shows.</p>\n");
+    h.push_str("<section id=\"numbers\">\n<h2>The plotted numbers</h2>\n<p>Every point of the figures: the mean over a series' cells (seeds) in one setting; exact unless a ± gives the Monte Carlo 95 % half-width of one run; several seeds as mean (min-max).</p>\n");
     h.push_str(&points_table(entries, order));
     h.push_str("</section>\n");
     if !notes.is_empty() {

@@ -50,7 +50,7 @@ fn table_name(t: Table) -> &'static str {
     match t {
         Table::PreDeployment => "Table II",
         Table::InExecution => "Table III",
-        Table::InExecutionSchedule => "Table III, the authors' schedules",
+        Table::InExecutionSchedule => "Table III",
         Table::MultiTarget(_) => "Table IV",
         Table::Adversarial(_) => "Table V",
     }
@@ -232,23 +232,27 @@ fn panel(title: String, p: &PanelData, order: &[String], x: impl Fn(i64) -> f64)
 
 /// What the bars of a figure mean, in words.
 fn bars_note(panels: &[Panel]) -> String {
-    let spreads: BTreeSet<&'static str> = panels
+    let spreads: BTreeSet<u8> = panels
         .iter()
-        .flat_map(|p| {
-            p.ours
-                .iter()
-                .flat_map(|(_, pts)| pts.iter().map(|(_, pt)| pt))
-        })
-        .map(|pt| match pt.spread {
-            Spread::Exact => "exact figures have none",
-            Spread::Ci95 => "95 % Monte Carlo interval of one run",
-            Spread::MinMax => "min-max over seeds (the point is their mean)",
+        .flat_map(|p| p.ours.iter().flat_map(|(_, pts)| pts.iter()))
+        .map(|(_, pt)| match pt.spread {
+            Spread::Ci95 => 0,
+            Spread::MinMax => 1,
+            Spread::Exact => 2,
         })
         .collect();
-    format!(
-        "bars: {}",
-        spreads.into_iter().rev().collect::<Vec<_>>().join("; ")
-    )
+    if spreads.iter().all(|&s| s == 2) {
+        return "every figure exact (no bars)".into();
+    }
+    let words: Vec<&str> = spreads
+        .iter()
+        .map(|s| match s {
+            0 => "95 % Monte Carlo interval of one run",
+            1 => "min-max over seeds (the point is their mean)",
+            _ => "exact figures have none",
+        })
+        .collect();
+    format!("bars: {}", words.join("; "))
 }
 
 fn figure(
@@ -275,12 +279,11 @@ fn figure(
             }
         }
     }
-    let mut paper_algs = BTreeSet::new();
-    for p in panels {
-        for (a, _) in &p.paper {
-            paper_algs.insert(a.clone());
-        }
-    }
+    let paper_algs = super::series::series_order(
+        panels
+            .iter()
+            .flat_map(|p| p.paper.iter().map(|(a, _)| a.as_str())),
+    );
     for a in &paper_algs {
         legend.push(LegendItem {
             swatch: Swatch::Paper(palette.algorithm_colour(a)),

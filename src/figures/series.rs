@@ -169,12 +169,13 @@ pub struct Setting {
 }
 
 impl Setting {
-    /// "MUSEUM, N = 3, ρ = 0.1": the graph, team size and ρ.
+    /// "MUSEUM, N = 3, ρ = 0.1, t_max = 140": the graph, team size, ρ and horizon.
     pub fn describe(&self) -> String {
         let mut s = format!("{}, N = {}", self.graph.to_uppercase(), self.robots);
         if let Some(r) = self.rho {
             s.push_str(&format!(", ρ = {}", num(rho_of(r))));
         }
+        s.push_str(&format!(", t_max = {}", self.t_max));
         s
     }
     /// A short form for file names.

@@ -14,14 +14,19 @@ use std::collections::BTreeMap;
 
 /// The font family every text uses.
 pub const FONT: &str = "sans-serif";
-/// Tick labels (plotters divides by 1.24: about 12 px).
-pub const TICK: f64 = 15.0;
-/// Axis titles and legend text (about 13 px).
-pub const LABEL: f64 = 16.0;
-/// Panel titles (about 14 px).
-pub const PANEL_TITLE: f64 = 17.5;
-/// Figure titles (about 16 px).
-pub const TITLE: f64 = 20.0;
+/// Plotters' font size for `px` pixels: its SVG backend writes `size / 1.24`,
+/// so these sizes come out as round pixel counts (`font-size="12"`).
+pub const fn font_px(px: f64) -> f64 {
+    px * 1.24
+}
+/// Tick labels: 12 px.
+pub const TICK: f64 = font_px(12.0);
+/// Axis titles and legend text: 12.5 px.
+pub const LABEL: f64 = font_px(12.5);
+/// Panel titles: 14 px.
+pub const PANEL_TITLE: f64 = font_px(14.0);
+/// Figure titles: 16 px.
+pub const TITLE: f64 = font_px(16.0);
 
 /// Algorithms with a colour of their own, in legend order.
 pub const KNOWN: &[&str] = &[
