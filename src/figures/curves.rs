@@ -152,18 +152,14 @@ fn figure(
             }
         })
         .collect();
-    let width = figure_width(2 * PANEL_W, &title);
-    let legend_h = legend_height(&legend, width as i32) as u32;
-    let head = 48u32;
-    let height = head + legend_h + PANEL_H;
     let note = "lines: mean over seeds; bands: min-max over seeds; each point a block of epochs";
-    let svg = render_svg((width, height), &title, |root| {
-        let (top, rest) = root.split_vertically(head);
-        let (t, n) = top.split_vertically(28);
-        draw_title(&t, &title)?;
-        super::rs_plots::draw_note(&n, note)?;
-        let (leg, grid) = rest.split_vertically(legend_h);
-        draw_legend(&leg, &legend)?;
+    let frame = Frame {
+        title: &title,
+        note,
+        legend: &legend,
+    };
+    let width = frame.width(2 * PANEL_W);
+    let svg = frame.render(width, PANEL_H, |grid| {
         let (left, right) = grid.split_horizontally(width / 2);
         draw_panel(
             &left,

@@ -168,16 +168,17 @@ fn figure(
         setting.describe(),
         setting.group.failures.title()
     );
-    let width = figure_width(cols as u32 * pw, &title);
-    // as tall as the layout needs at the panel's width
-    let ph = {
-        let (x0, x1, y0, y1) = bounds(pos);
-        let aspect = if x1 > x0 { (y1 - y0) / (x1 - x0) } else { 1.0 };
-        let margin = if small { 40.0 } else { 22.0 };
-        let inner = (width / cols as u32) as f64 - 2.0 * margin;
-        let h = TOP as f64 + 2.0 * margin + aspect * inner;
-        h.clamp(if small { 150.0 } else { 300.0 }, 520.0).round() as u32
-    };
+    let note = format!(
+        "paths of t_max = {} step{}; {}",
+        setting.t_max,
+        if setting.t_max == 1 { "" } else { "s" },
+        if generator_graph(g) {
+            "nodes at the generator's coordinates"
+        } else {
+            "node positions from the hop distances (a fixed layout: the graph has no coordinates)"
+        }
+    );
+    // the legend, then the width that fits the frame
     let robots = panels
         .iter()
         .filter_map(|e| e.cell.greedy_paths.as_ref().map(Vec::len))
@@ -197,9 +198,21 @@ fn figure(
         swatch: Swatch::End,
         label: "end of the path (robot number)".into(),
     });
-    let legend_h = legend_height(&legend, width as i32) as u32;
-    let head = 48u32;
-    let height = head + legend_h + rows as u32 * ph;
+    let frame = Frame {
+        title: &title,
+        note: &note,
+        legend: &legend,
+    };
+    let width = frame.width(cols as u32 * pw);
+    // as tall as the layout needs at the panel's width
+    let ph = {
+        let (x0, x1, y0, y1) = bounds(pos);
+        let aspect = if x1 > x0 { (y1 - y0) / (x1 - x0) } else { 1.0 };
+        let margin = if small { 40.0 } else { 22.0 };
+        let inner = (width / cols as u32) as f64 - 2.0 * margin;
+        let h = TOP as f64 + 2.0 * margin + aspect * inner;
+        h.clamp(if small { 150.0 } else { 300.0 }, 520.0).round() as u32
+    };
     // node ids of every path, unknown labels reported
     let mut paths: Vec<Vec<Vec<usize>>> = Vec::new();
     for e in panels {
@@ -222,23 +235,7 @@ fn figure(
         }
         paths.push(ps);
     }
-    let note = format!(
-        "paths of t_max = {} step{}; {}",
-        setting.t_max,
-        if setting.t_max == 1 { "" } else { "s" },
-        if generator_graph(g) {
-            "nodes at the generator's coordinates"
-        } else {
-            "node positions: a deterministic layout of the hop distances (the graph has no coordinates)"
-        }
-    );
-    let svg = render_svg((width, height), &title, |root| {
-        let (top, rest) = root.split_vertically(head);
-        let (t, n) = top.split_vertically(28);
-        draw_title(&t, &title)?;
-        super::rs_plots::draw_note(&n, &note)?;
-        let (leg, grid) = rest.split_vertically(legend_h);
-        draw_legend(&leg, &legend)?;
+    let svg = frame.render(width, rows as u32 * ph, |grid| {
         let areas = grid.split_evenly((rows, cols));
         for ((e, ps), area) in panels.iter().zip(&paths).zip(&areas) {
             draw_panel(area, &panel_title(e), g, pos, ps, small)?;

@@ -266,7 +266,6 @@ fn figure(
 ) -> anyhow::Result<Figure> {
     let cols = panels.len().clamp(1, COLS);
     let rows = panels.len().div_ceil(cols).max(1);
-    let width = figure_width(cols as u32 * PANEL_W, title);
     let mut legend: Vec<LegendItem> = Vec::new();
     let mut seen = BTreeSet::new();
     for p in panels {
@@ -290,9 +289,6 @@ fn figure(
             label: format!("paper: {a}"),
         });
     }
-    let legend_h = legend_height(&legend, width as i32) as u32;
-    let head = 48u32;
-    let height = head + legend_h + rows as u32 * PANEL_H;
     let note = {
         let mut n = bars_note(panels);
         n.push_str(if group.quantity.lower_is_better() {
@@ -306,13 +302,13 @@ fn figure(
         Axis::Rho => group.failures.rho_axis().to_string(),
         Axis::TeamSize => "team size N (robots)".to_string(),
     };
-    let svg = render_svg((width, height), title, |root| {
-        let (top, rest) = root.split_vertically(head);
-        let (t, n) = top.split_vertically(28);
-        draw_title(&t, title)?;
-        draw_note(&n, &note)?;
-        let (leg, grid) = rest.split_vertically(legend_h);
-        draw_legend(&leg, &legend)?;
+    let frame = Frame {
+        title,
+        note: &note,
+        legend: &legend,
+    };
+    let width = frame.width(cols as u32 * PANEL_W);
+    let svg = frame.render(width, rows as u32 * PANEL_H, |grid| {
         let areas = grid.split_evenly((rows, cols));
         for (p, area) in panels.iter().zip(&areas) {
             draw_panel(area, p, &x_label, group.quantity, axis, palette)?;
@@ -339,21 +335,6 @@ fn figure(
         caption,
         svg,
     })
-}
-
-/// A grey one-line note under a title.
-pub fn draw_note<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    note: &str,
-) -> anyhow::Result<()>
-where
-    DB::ErrorType: 'static,
-{
-    use plotters::style::text_anchor::{HPos, Pos, VPos};
-    let style = text(LABEL, DARK).pos(Pos::new(HPos::Left, VPos::Center));
-    let h = area.dim_in_pixel().1 as i32;
-    area.draw(&Text::new(note.to_string(), (12, h / 2), style))
-        .map_err(draw_err)
 }
 
 /// The x ticks of a panel: the data's own values when few and apart, else round ones.

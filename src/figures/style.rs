@@ -352,11 +352,61 @@ pub const MIN_WIDTH: u32 = 680;
 /// The widest a figure is made to fit its title, pixels.
 pub const MAX_WIDTH: u32 = 1020;
 
-/// A figure's width: its panels' width, widened (up to [`MAX_WIDTH`]) to
-/// [`MIN_WIDTH`] and to fit `title`.
-pub fn figure_width(panels: u32, title: &str) -> u32 {
-    let need = (text_width(title, TITLE) + 28).max(0) as u32;
-    panels.max(MIN_WIDTH).max(need.min(MAX_WIDTH))
+/// What every figure has around its panels: a title, a grey note under it,
+/// and a legend strip; its width fits the title and the note.
+pub struct Frame<'a> {
+    /// The title (also the SVG's `<title>`).
+    pub title: &'a str,
+    /// One line under the title: what bars, bands or positions mean.
+    pub note: &'a str,
+    /// The legend.
+    pub legend: &'a [LegendItem],
+}
+
+/// Height of the title and note strip, pixels.
+const HEAD: u32 = 48;
+
+impl Frame<'_> {
+    /// The figure's width for panels `panels` pixels wide in all: widened
+    /// (up to [`MAX_WIDTH`]) to [`MIN_WIDTH`] and to fit title and note.
+    pub fn width(&self, panels: u32) -> u32 {
+        let need =
+            (text_width(self.title, TITLE).max(text_width(self.note, LABEL)) + 28).max(0) as u32;
+        panels.max(MIN_WIDTH).max(need.min(MAX_WIDTH))
+    }
+    /// Renders the figure: the frame, then `body` draws the panels in the
+    /// area below the legend, `body_height` pixels tall.
+    pub fn render(
+        &self,
+        width: u32,
+        body_height: u32,
+        body: impl FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> anyhow::Result<()>,
+    ) -> anyhow::Result<String> {
+        let legend_h = legend_height(self.legend, width as i32) as u32;
+        render_svg((width, HEAD + legend_h + body_height), self.title, |root| {
+            let (top, rest) = root.split_vertically(HEAD);
+            let (t, n) = top.split_vertically(28);
+            draw_title(&t, self.title)?;
+            draw_note(&n, self.note)?;
+            let (leg, grid) = rest.split_vertically(legend_h);
+            draw_legend(&leg, self.legend)?;
+            body(&grid)
+        })
+    }
+}
+
+/// A grey one-line note under a title.
+pub fn draw_note<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    note: &str,
+) -> anyhow::Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let style = text(LABEL, DARK).pos(Pos::new(HPos::Left, VPos::Center));
+    let h = area.dim_in_pixel().1 as i32;
+    area.draw(&Text::new(note.to_string(), (12, h / 2), style))
+        .map_err(draw_err)
 }
 
 /// Draws a figure title, left-aligned, in a strip.
