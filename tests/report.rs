@@ -302,8 +302,21 @@ fn the_same_inputs_give_the_same_bytes() {
     let a = report(&root.join("a"));
     let b = report(&root.join("b"));
     assert!(a.len() > 4);
-    assert_eq!(a, b);
-    // and into the same directory again
+    // the page names its output directory (in the command that remakes it)
+    let unnamed = |files: &[(String, Vec<u8>)], out: &str| -> Vec<(String, Vec<u8>)> {
+        let out = root.join(out).display().to_string();
+        files
+            .iter()
+            .map(|(n, b)| {
+                (
+                    n.clone(),
+                    String::from_utf8_lossy(b).replace(&out, "OUT").into_bytes(),
+                )
+            })
+            .collect()
+    };
+    assert_eq!(unnamed(&a, "a"), unnamed(&b, "b"));
+    // and into the same directory again: the very same bytes
     assert_eq!(report(&root.join("a")), a);
 }
 
@@ -351,14 +364,18 @@ fn a_results_json_is_accepted_and_loose_copies_say_their_curves_are_missing() {
     let learners = run_dir(&root, "learners", LEARNERS, &[]);
     let loose = root.join("learners_seed1.json");
     std::fs::copy(learners.join("results.json"), &loose).unwrap();
-    let r = figures::build(&[learners.join("results.json")], None, PathSelection::Auto).unwrap();
+    let r = figures::build(&[learners.join("results.json")], &Options::default()).unwrap();
     assert!(r.figures.iter().any(|f| f.file.starts_with("curves_")));
     assert!(
         !r.notes.iter().any(|n| n.contains("learning curve")),
         "{:?}",
         r.notes
     );
-    let r = figures::build(&[&loose], None, PathSelection::None).unwrap();
+    let none = Options {
+        paths: PathSelection::None,
+        ..Default::default()
+    };
+    let r = figures::build(&[&loose], &none).unwrap();
     assert!(!r
         .figures
         .iter()
@@ -511,4 +528,50 @@ fn the_command_line_reports_and_fails_cleanly() {
         .output()
         .unwrap();
     assert!(String::from_utf8_lossy(&wrong.stderr).contains("expected auto, all or none"));
+}
+
+/// docs/figures is what the command its page shows makes, byte for byte
+/// (so the committed figures are current, and that command regenerates them).
+#[test]
+fn the_committed_figures_are_what_their_page_says_made_them() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = root.join("docs/figures");
+    let page = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    let command = page
+        .split("Made by <code>")
+        .nth(1)
+        .and_then(|s| s.split("</code>").next())
+        .expect("the page names the command that made it");
+    let mut args = command.split_whitespace();
+    assert_eq!((args.next(), args.next()), (Some("rmures"), Some("report")));
+    let mut sources = Vec::new();
+    let mut opts = Options::default();
+    while let Some(a) = args.next() {
+        match a {
+            "--floor" => opts.floor = Some(root.join(args.next().unwrap())),
+            "--out" => opts.out = PathBuf::from(args.next().unwrap()),
+            "--paths" => opts.paths = args.next().unwrap().parse().unwrap(),
+            s => sources.push(root.join(s)),
+        }
+    }
+    assert_eq!(opts.out, Path::new("docs/figures"));
+    let r = figures::build(&sources, &opts).unwrap();
+    // the command ran from the package root: the same paths, relative
+    let made = r.page.replace(&format!("{}/", root.display()), "");
+    assert!(
+        made == page,
+        "docs/figures/index.html is stale: rerun the command on its last line"
+    );
+    let committed: Vec<String> = svgs(&dir).into_iter().map(|(n, _)| n).collect();
+    let made: Vec<String> = r.figures.iter().map(|f| f.file.clone()).collect();
+    let mut sorted = made.clone();
+    sorted.sort();
+    assert_eq!(
+        committed, sorted,
+        "docs/figures has other figures than the command makes"
+    );
+    for f in &r.figures {
+        let on_disk = std::fs::read_to_string(dir.join(&f.file)).unwrap();
+        assert!(on_disk == f.svg, "docs/figures/{} is stale", f.file);
+    }
 }

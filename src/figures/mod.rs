@@ -116,12 +116,10 @@ pub struct Report {
 /// longer makes.
 pub const FIGURE_PREFIXES: &[&str] = &["rs_rho_", "rs_n_", "curves_", "paths_"];
 
-/// Builds the report of `sources` (run directories or results.json files).
-pub fn build(
-    sources: &[impl AsRef<Path>],
-    floor: Option<&Path>,
-    paths: PathSelection,
-) -> anyhow::Result<Report> {
+/// Builds the report of `sources` (run directories or results.json files);
+/// `opts.out` is only named on the page (in the command that remakes it).
+pub fn build(sources: &[impl AsRef<Path>], opts: &Options) -> anyhow::Result<Report> {
+    let (floor, paths) = (opts.floor.as_deref(), opts.paths);
     let runs = load::read_runs(sources)?;
     let entries = series::entries(&runs);
     let order = series::series_order(entries.iter().map(|e| e.series.as_str()));
@@ -162,12 +160,33 @@ pub fn build(
         &figures,
         compare.as_deref(),
         &notes,
+        &command_line(sources, opts),
     );
     Ok(Report {
         figures,
         page,
         notes,
     })
+}
+
+/// The `rmures report` command that makes this report (the page shows it,
+/// so the page says how to regenerate it).
+pub fn command_line(sources: &[impl AsRef<Path>], opts: &Options) -> String {
+    let mut c = String::from("rmures report");
+    for s in sources {
+        c.push(' ');
+        c.push_str(&s.as_ref().display().to_string());
+    }
+    if let Some(f) = &opts.floor {
+        c.push_str(&format!(" --floor {}", f.display()));
+    }
+    match opts.paths {
+        PathSelection::Auto => {}
+        PathSelection::All => c.push_str(" --paths all"),
+        PathSelection::None => c.push_str(" --paths none"),
+    }
+    c.push_str(&format!(" --out {}", opts.out.display()));
+    c
 }
 
 /// Writes `r` into `out`: every SVG and `index.html`, atomically (all to
@@ -200,6 +219,6 @@ pub fn write(r: &Report, out: &Path) -> anyhow::Result<Vec<PathBuf>> {
 
 /// [`build`] then [`write`]: the whole `rmures report`.
 pub fn report(sources: &[impl AsRef<Path>], opts: &Options) -> anyhow::Result<Vec<PathBuf>> {
-    let r = build(sources, opts.floor.as_deref(), opts.paths)?;
+    let r = build(sources, opts)?;
     write(&r, &opts.out)
 }

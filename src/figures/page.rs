@@ -189,6 +189,7 @@ pub fn page(
     figures: &[Figure],
     compare: Option<&str>,
     notes: &[String],
+    command: &str,
 ) -> String {
     let mut h = String::new();
     let _ = writeln!(
@@ -295,7 +296,11 @@ pub fn page(
         }
         h.push_str("</ul>\n</section>\n");
     }
-    h.push_str("<p class=\"note\">Made by <code>rmures report</code>; the same inputs give the same files.</p>\n</body>\n</html>\n");
+    let _ = writeln!(
+        h,
+        "<p class=\"note\">Made by <code>{}</code>; the same inputs give the same files.</p>\n</body>\n</html>",
+        escape(command)
+    );
     h
 }
 

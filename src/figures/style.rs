@@ -573,7 +573,7 @@ pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
 /// A power-of-ten tick label: `0.01`, `1`, `1000`, `1e5`.
 pub fn log_label(v: f64) -> String {
     let e = v.log10().round() as i32;
-    if (-3..=4).contains(&e) {
+    if (-3..=5).contains(&e) {
         tick(v, (-e).max(0) as usize)
     } else {
         format!("1e{e}")
@@ -615,6 +615,7 @@ mod tests {
         assert_eq!(tick(t[3], d), "0.3");
         assert_eq!(log_ticks(0.3, 700.0), vec![1.0, 10.0, 100.0]);
         assert_eq!(log_label(0.01), "0.01");
+        assert_eq!(log_label(1e5), "100000");
         assert_eq!(log_label(1e6), "1e6");
     }
 
