@@ -476,18 +476,14 @@ fn the_command_line_reports_and_fails_cleanly() {
     let root = scratch("cli");
     let dir = run_dir(&root, "one", ONE_CELL, &[]);
     let out = root.join("report");
-    let bin = env!("CARGO_BIN_EXE_rmures");
-    let ok = std::process::Command::new(bin)
-        .args([
-            "report",
-            dir.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--paths",
-            "none",
-        ])
-        .output()
-        .unwrap();
+    let rmures = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_rmures"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let (dir, out_s) = (dir.to_str().unwrap(), out.to_str().unwrap());
+    let ok = rmures(&["report", dir, "--out", out_s, "--paths", "none"]);
     assert!(
         ok.status.success(),
         "{}",
@@ -496,37 +492,17 @@ fn the_command_line_reports_and_fails_cleanly() {
     assert!(String::from_utf8_lossy(&ok.stderr).contains("index.html"));
     assert!(out.join("index.html").exists());
     assert!(!svgs(&out).iter().any(|(n, _)| n.starts_with("paths_")));
-    let bad = std::process::Command::new(bin)
-        .args([
-            "report",
-            root.join("nowhere").to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let nowhere = root.join("nowhere");
+    let bad = rmures(&["report", nowhere.to_str().unwrap(), "--out", out_s]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).starts_with("error: "));
-    let help = std::process::Command::new(bin)
-        .args(["report", "--help"])
-        .output()
-        .unwrap();
+    let help = rmures(&["report", "--help"]);
     let help = String::from_utf8_lossy(&help.stdout);
     assert!(
         help.contains("Example:") && help.contains("rmures report runs/quickstart"),
         "{help}"
     );
-    let wrong = std::process::Command::new(bin)
-        .args([
-            "report",
-            dir.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--paths",
-            "some",
-        ])
-        .output()
-        .unwrap();
+    let wrong = rmures(&["report", dir, "--out", out_s, "--paths", "some"]);
     assert!(String::from_utf8_lossy(&wrong.stderr).contains("expected auto, all or none"));
 }
 

@@ -267,14 +267,6 @@ where
         .cloned()
         .fold(1.0, f64::max);
     let (xt, xd) = nice_ticks(0.0, x1, 5);
-    let mut chart = ChartBuilder::on(area)
-        .margin(8)
-        .margin_right(18)
-        .caption(title, text(PANEL_TITLE, BLACK))
-        .x_label_area_size(46)
-        .y_label_area_size(64)
-        .build_cartesian_2d(Ticked::new(0.0, x1, xt), Ticked::new(lo, hi, yt))
-        .map_err(draw_err)?;
     let xf = move |v: &f64| epoch_label(*v, xd);
     let yf = move |v: &f64| {
         if log {
@@ -283,19 +275,15 @@ where
             tick(*v, yd)
         }
     };
-    chart
-        .configure_mesh()
-        .x_desc("training epoch")
-        .y_desc(y_label)
-        .label_style(text(TICK, DARK))
-        .axis_desc_style(text(LABEL, DARK))
-        .bold_line_style(BLACK.mix(0.1))
-        .light_line_style(TRANSPARENT)
-        .axis_style(DARK)
-        .x_label_formatter(&xf)
-        .y_label_formatter(&yf)
-        .draw()
-        .map_err(draw_err)?;
+    let mut chart = Axes {
+        x: Ticked::new(0.0, x1, xt),
+        y: Ticked::new(lo, hi, yt),
+        x_desc: "training epoch",
+        y_desc: y_label,
+        x_label: &xf,
+        y_label: &yf,
+    }
+    .chart(area, title, 64)?;
     for &(s, b, v) in &lines {
         let c = palette.look(s).colour;
         if b.seeds > 1 {

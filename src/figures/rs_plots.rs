@@ -394,25 +394,19 @@ where
         0.05
     };
     let (x0, x1) = (xmin - pad, xmax + pad);
-    let ymax = p
-        .ours
-        .iter()
-        .flat_map(|(_, pts)| pts.iter().map(|(_, pt)| pt.hi))
-        .chain(
-            p.paper
-                .iter()
-                .flat_map(|(_, pts)| pts.iter().map(|(_, y)| *y)),
-        )
-        .fold(0.0f64, f64::max);
-    let low = p
-        .ours
-        .iter()
-        .flat_map(|(_, pts)| pts.iter().map(|(_, pt)| pt.lo))
-        .chain(
-            p.paper
-                .iter()
-                .flat_map(|(_, pts)| pts.iter().map(|(_, y)| *y)),
-        )
+    let paper_ys = || {
+        p.paper
+            .iter()
+            .flat_map(|(_, pts)| pts.iter().map(|(_, y)| *y))
+    };
+    let ours = |end: fn(&Point) -> f64| {
+        p.ours
+            .iter()
+            .flat_map(move |(_, pts)| pts.iter().map(move |(_, pt)| end(pt)))
+    };
+    let ymax = ours(|pt| pt.hi).chain(paper_ys()).fold(0.0f64, f64::max);
+    let low = ours(|pt| pt.lo)
+        .chain(paper_ys())
         .fold(f64::INFINITY, f64::min);
     // RS and targets caught from 0, so magnitudes compare; a probability
     // around its values (the differences are the point), within 0..1
@@ -424,29 +418,17 @@ where
     };
     let (yt, yd) = nice_ticks(ymin, top, 5);
     let (xt, xd) = x_ticks(&xs, x0, x1, axis == Axis::TeamSize);
-    let mut chart = ChartBuilder::on(area)
-        .margin(8)
-        .margin_right(16)
-        .caption(&p.title, text(PANEL_TITLE, BLACK))
-        .x_label_area_size(46)
-        .y_label_area_size(58)
-        .build_cartesian_2d(Ticked::new(x0, x1, xt), Ticked::new(ymin, top, yt))
-        .map_err(draw_err)?;
     let xf = move |v: &f64| tick(*v, xd);
     let yf = move |v: &f64| tick(*v, yd);
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(quantity.axis())
-        .label_style(text(TICK, DARK))
-        .axis_desc_style(text(LABEL, DARK))
-        .bold_line_style(BLACK.mix(0.1))
-        .light_line_style(TRANSPARENT)
-        .axis_style(DARK)
-        .x_label_formatter(&xf)
-        .y_label_formatter(&yf)
-        .draw()
-        .map_err(draw_err)?;
+    let mut chart = Axes {
+        x: Ticked::new(x0, x1, xt),
+        y: Ticked::new(ymin, top, yt),
+        x_desc: x_label,
+        y_desc: quantity.axis(),
+        x_label: &xf,
+        y_label: &yf,
+    }
+    .chart(area, &p.title, 58)?;
     // the paper's points under ours
     for (alg, pts) in &p.paper {
         let c = palette.algorithm_colour(alg);

@@ -386,8 +386,8 @@ impl Frame<'_> {
         render_svg((width, HEAD + legend_h + body_height), self.title, |root| {
             let (top, rest) = root.split_vertically(HEAD);
             let (t, n) = top.split_vertically(28);
-            draw_title(&t, self.title)?;
-            draw_note(&n, self.note)?;
+            draw_line(&t, self.title, text(TITLE, BLACK))?;
+            draw_line(&n, self.note, text(LABEL, DARK))?;
             let (leg, grid) = rest.split_vertically(legend_h);
             draw_legend(&leg, self.legend)?;
             body(&grid)
@@ -395,31 +395,18 @@ impl Frame<'_> {
     }
 }
 
-/// A grey one-line note under a title.
-pub fn draw_note<DB: DrawingBackend>(
+/// One line of text, left-aligned and centred in the height of `area`.
+fn draw_line<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    note: &str,
+    line: &str,
+    style: TextStyle<'static>,
 ) -> anyhow::Result<()>
 where
     DB::ErrorType: 'static,
 {
-    let style = text(LABEL, DARK).pos(Pos::new(HPos::Left, VPos::Center));
     let h = area.dim_in_pixel().1 as i32;
-    area.draw(&Text::new(note.to_string(), (12, h / 2), style))
-        .map_err(draw_err)
-}
-
-/// Draws a figure title, left-aligned, in a strip.
-pub fn draw_title<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    title: &str,
-) -> anyhow::Result<()>
-where
-    DB::ErrorType: 'static,
-{
-    let style = text(TITLE, BLACK).pos(Pos::new(HPos::Left, VPos::Center));
-    let h = area.dim_in_pixel().1 as i32;
-    area.draw(&Text::new(title.to_string(), (12, h / 2), style))
+    let style = style.pos(Pos::new(HPos::Left, VPos::Center));
+    area.draw(&Text::new(line.to_string(), (12, h / 2), style))
         .map_err(draw_err)
 }
 
@@ -540,6 +527,59 @@ impl Ranged for Ticked {
     }
     fn range(&self) -> std::ops::Range<f64> {
         self.lo..self.hi
+    }
+}
+
+/// A panel's two axes: ranges with their ticks, titles and tick labels.
+pub struct Axes<'a> {
+    /// The x axis.
+    pub x: Ticked,
+    /// The y axis.
+    pub y: Ticked,
+    /// The x axis's title.
+    pub x_desc: &'a str,
+    /// The y axis's title.
+    pub y_desc: &'a str,
+    /// x tick labels.
+    pub x_label: &'a dyn Fn(&f64) -> String,
+    /// y tick labels.
+    pub y_label: &'a dyn Fn(&f64) -> String,
+}
+
+impl Axes<'_> {
+    /// A chart titled `caption` on `area` with these axes and light grid lines
+    /// at the ticks; `y_area` is the room for the y tick labels.
+    pub fn chart<'c, DB: DrawingBackend>(
+        self,
+        area: &'c DrawingArea<DB, Shift>,
+        caption: &str,
+        y_area: u32,
+    ) -> anyhow::Result<ChartContext<'c, DB, Cartesian2d<Ticked, Ticked>>>
+    where
+        DB::ErrorType: 'static,
+    {
+        let mut chart = ChartBuilder::on(area)
+            .margin(8)
+            .margin_right(18)
+            .caption(caption, text(PANEL_TITLE, BLACK))
+            .x_label_area_size(46)
+            .y_label_area_size(y_area)
+            .build_cartesian_2d(self.x, self.y)
+            .map_err(draw_err)?;
+        chart
+            .configure_mesh()
+            .x_desc(self.x_desc)
+            .y_desc(self.y_desc)
+            .label_style(text(TICK, DARK))
+            .axis_desc_style(text(LABEL, DARK))
+            .bold_line_style(BLACK.mix(0.1))
+            .light_line_style(TRANSPARENT)
+            .axis_style(DARK)
+            .x_label_formatter(self.x_label)
+            .y_label_formatter(self.y_label)
+            .draw()
+            .map_err(draw_err)?;
+        Ok(chart)
     }
 }
 
