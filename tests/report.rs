@@ -86,6 +86,15 @@ algorithm: {fixed_paths: {paths: [[D, A, D], [D, B, D]]}}
 evaluation: {runs: 100, exact: true}
 "#;
 
+/// `rmures report INPUTS --out OUT` with the default options.
+fn report_into(inputs: &[&Path], out: &Path) -> Vec<PathBuf> {
+    let opts = Options {
+        out: out.to_path_buf(),
+        ..Default::default()
+    };
+    figures::report(inputs, &opts).unwrap()
+}
+
 /// The output files by name.
 fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
@@ -152,11 +161,7 @@ fn a_table_with_seeds_and_several_runs_gives_every_figure_and_the_page_links_the
     let walks = run_dir(&root, "walks", WALKS, &[]);
     let learners = run_dir(&root, "learners", LEARNERS, &[]);
     let out = root.join("report");
-    let opts = Options {
-        out: out.clone(),
-        ..Default::default()
-    };
-    let written = figures::report(&[&sweep, &walks, &learners], &opts).unwrap();
+    let written = report_into(&[&sweep, &walks, &learners], &out);
     let svgs = svgs(&out);
     let names: Vec<&str> = svgs.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(written.len(), svgs.len() + 1, "{names:?}");
@@ -325,14 +330,7 @@ fn one_cell_is_enough() {
     let root = scratch("one");
     let dir = run_dir(&root, "one", ONE_CELL, &[]);
     let out = root.join("report");
-    figures::report(
-        &[&dir],
-        &Options {
-            out: out.clone(),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    report_into(&[&dir], &out);
     let svgs = svgs(&out);
     let names: Vec<&str> = svgs.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(names.len(), 2, "{names:?}");
@@ -415,24 +413,20 @@ fn bad_inputs_fail_with_the_file_and_what_was_expected() {
     let e = err(std::slice::from_ref(&empty));
     assert!(e.contains("no results.json in this directory"), "{e}");
     let bad = root.join("bad.json");
-    std::fs::write(&bad, "{\"cells\": [").unwrap();
-    let e = err(std::slice::from_ref(&bad));
-    assert!(
-        e.contains("bad.json: not valid JSON") && e.contains("EOF"),
-        "{e}"
-    );
-    std::fs::write(&bad, "{\"name\": \"x\"}").unwrap();
-    let e = err(std::slice::from_ref(&bad));
-    assert!(e.contains("no `cells` list"), "{e}");
-    std::fs::write(&bad, "{\"cells\": [{\"cell\": 0, \"algorithm\": \"a\"}]}").unwrap();
-    let e = err(std::slice::from_ref(&bad));
-    assert!(
-        e.contains("cell 0") && e.contains("missing field `graph`"),
-        "{e}"
-    );
-    std::fs::write(&bad, "{\"cells\": []}").unwrap();
-    let e = err(std::slice::from_ref(&bad));
-    assert!(e.contains("nothing to draw"), "{e}");
+    let cases: [(&str, &[&str]); 4] = [
+        ("{\"cells\": [", &["bad.json: not valid JSON", "EOF"]),
+        ("{\"name\": \"x\"}", &["no `cells` list"]),
+        (
+            "{\"cells\": [{\"cell\": 0, \"algorithm\": \"a\"}]}",
+            &["cell 0", "missing field `graph`"],
+        ),
+        ("{\"cells\": []}", &["nothing to draw"]),
+    ];
+    for (text, wants) in cases {
+        std::fs::write(&bad, text).unwrap();
+        let e = err(std::slice::from_ref(&bad));
+        assert!(wants.iter().all(|w| e.contains(w)), "{text}: {e}");
+    }
     let e = err(&[good.clone(), good.join("results.json")]);
     assert!(e.contains("given twice"), "{e}");
     let curves = run_dir(&root, "curves", LEARNERS, &[]);
@@ -459,14 +453,7 @@ fn a_rerun_replaces_its_own_stale_figures_and_keeps_other_files() {
     std::fs::write(out.join("paths_old_setting.svg"), "<svg/>").unwrap();
     std::fs::write(out.join("notes.txt"), "mine").unwrap();
     std::fs::write(out.join("logo.svg"), "<svg/>").unwrap();
-    figures::report(
-        &[&dir],
-        &Options {
-            out: out.clone(),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    report_into(&[&dir], &out);
     assert!(!out.join("paths_old_setting.svg").exists());
     assert!(out.join("notes.txt").exists() && out.join("logo.svg").exists());
 }
