@@ -538,3 +538,39 @@ fn the_committed_figures_are_what_their_page_says_made_them() {
         assert!(on_disk == f.svg, "docs/figures/{} is stale", f.file);
     }
 }
+
+/// A generator's grid keeps its coordinates: node `y W + x + 1` at column
+/// x, row y (labels of one column share their x).
+#[test]
+fn a_grid_is_drawn_at_its_own_coordinates() {
+    let root = scratch("grid");
+    let yaml = r#"
+graph: {grid: {width: 4, height: 3}}
+robots: {count: 2, start: 1}
+target: {motion: random_walk, start: uniform}
+failure: {predeployment: 0.1}
+horizon: 8
+algorithm: {fixed_paths: {paths: [[1, 2, 3, 4, 8, 12], [1, 5, 9, 10, 11, 12]]}}
+evaluation: {runs: 50, exact: true}
+"#;
+    let dir = run_dir(&root, "grid", yaml, &[]);
+    let out = root.join("report");
+    report_into(&[&dir], &out);
+    let (name, svg) = svgs(&out)
+        .into_iter()
+        .find(|(n, _)| n.starts_with("paths_grid4x3_n2_"))
+        .expect("a path figure on the grid");
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let x_of = |label: &str| -> i32 {
+        doc.descendants()
+            .find(|n| n.has_tag_name("text") && n.text().map(str::trim) == Some(label))
+            .and_then(|n| n.attribute("x"))
+            .unwrap_or_else(|| panic!("{name}: no label {label}"))
+            .parse()
+            .unwrap()
+    };
+    assert_eq!(x_of("1"), x_of("5"));
+    assert_eq!(x_of("5"), x_of("9"));
+    assert!(x_of("1") < x_of("2") && x_of("2") < x_of("3") && x_of("3") < x_of("4"));
+    assert!(svg.contains("nodes at the generator"));
+}
