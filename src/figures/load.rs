@@ -64,7 +64,7 @@ pub struct Cell {
     /// Exact RS, when the policy could be evaluated exactly.
     #[serde(default)]
     pub exact_resiliency_score: Option<f64>,
-    /// Monte Carlo 95 % half-width of E[T] (in steps).
+    /// Monte Carlo 95 % half-width of `E[T]` (in steps).
     #[serde(default)]
     pub ci95_half_width: Option<f64>,
     /// Monte Carlo mean number of targets caught (several targets).

@@ -217,7 +217,7 @@ pub fn write(r: &Report, out: &Path) -> anyhow::Result<Vec<PathBuf>> {
     Ok(written)
 }
 
-/// [`build`] then [`write`]: the whole `rmures report`.
+/// [`build`] then [`write()`]: the whole `rmures report`.
 pub fn report(sources: &[impl AsRef<Path>], opts: &Options) -> anyhow::Result<Vec<PathBuf>> {
     let r = build(sources, opts)?;
     write(&r, &opts.out)

@@ -85,7 +85,7 @@ impl Failures {
 /// What a figure's y axis shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Quantity {
-    /// The resiliency score E[T] / t_max (smaller is better).
+    /// The resiliency score `E[T] / t_max` (smaller is better).
     Rs,
     /// Mean number of targets caught (several targets; larger is better).
     Caught,
