@@ -14,7 +14,8 @@
 //! - [`policy`]: what the engine runs (fixed paths or a controller);
 //! - [`algo`]: the [`algo::Algorithm`] trait, the registry and the searchers;
 //! - [`nn`]: small MLPs with hand-written backprop, mixers, optimizers;
-//! - [`runner`] and [`report`]: running an experiment and writing its files.
+//! - [`runner`] and [`report`]: running an experiment and writing its files;
+//! - [`figures`]: `rmures report`, figures and a page from run directories.
 //!
 //! ```
 //! let yaml = r#"
@@ -40,6 +41,7 @@ pub mod algo;
 pub mod bench;
 pub mod config;
 pub mod exact;
+pub mod figures;
 pub mod graph;
 pub mod label;
 pub mod model;
