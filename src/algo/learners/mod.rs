@@ -7,12 +7,17 @@
 //! - [`weights`]: the trained-policy artefact any learner writes and
 //!   `rmures eval` loads;
 //! - [`training`]: the learning log and curve CSV;
+//! - [`replay`]: the seeded replay buffer of the off-policy learners;
+//! - [`distribution`]: categorical cost-to-go distributions (support, C51
+//!   projection, Bellman target) for the distributional learners;
 //! - [`vdn`]: V2DN and VDN (value decomposition, paper Algorithm 1);
 //! - [`ce_pg`]: CE-PG (REINFORCE with a cross-entropy dispersion term).
 
 pub mod ce_pg;
+pub mod distribution;
 pub mod encoder;
 pub mod episode;
+pub mod replay;
 pub mod training;
 pub mod vdn;
 pub mod weights;
