@@ -1,4 +1,4 @@
-# Paper Fig. 4(b) for the policy learners: does CE-PG's greedy policy
+# Paper Fig. 4(b) for the policy learners: do CE-PG and mSAC-Searcher's greedy policies
 # disperse (one robot to A, one to B) or conglomerate (both to A) on the
 # one-step toy? Dispersing is optimal exactly when rho < 0.25. The paper says
 # CE-PG disperses at every rho; with dispersion (beta) > 0 it is pushed to.
@@ -18,5 +18,6 @@ sweep:
     - {ce_pg: {epochs: 30000}}
     - {ce_pg: {epochs: 30000, dispersion: 0.0}}
     - {ce_pg: {epochs: 30000, dispersion: 50.0}}
+    - {msac_searcher: {epochs: 30000}}
   failure.in_execution: [0.1, 0.2, 0.3, 0.4]
   seed: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]

@@ -9,6 +9,7 @@
 //! has no default parameters (the bare name is refused).
 
 use super::learners::ce_pg::{CePg, CePgParams};
+use super::learners::msac_searcher::{MsacParams, MsacSearcher};
 use super::learners::vdn::{LearnerAlgorithm, LearnerParams};
 use super::planners::adaptive::AdaptivePlannerAlgorithm;
 use super::planners::fhpe::{Fhpe, FhpeParams};
@@ -106,6 +107,8 @@ algorithms! {
     Vdn("vdn", LearnerParams, default) => |p| Box::new(LearnerAlgorithm { params: p.clone(), v2dn: false });
     /// CE-PG: REINFORCE with a cross-entropy dispersion term (Guo et al. 2023).
     CePg("ce_pg", CePgParams, default) => |p| Box::new(CePg(p.clone()));
+    /// mSAC-Searcher: decentralised soft actor-critic with additive critics (Pu et al. 2021).
+    MsacSearcher("msac_searcher", MsacParams, default) => |p| Box::new(MsacSearcher(p.clone()));
 }
 impl_tagged_deserialize!(AlgorithmSpec);
 

@@ -5,6 +5,7 @@
 
 use super::museum_scenario;
 use crate::algo::learners::ce_pg::{CePgParams, PgTrainer};
+use crate::algo::learners::msac_searcher::{MsacParams, SacTrainer};
 use crate::algo::learners::vdn::{LearnerParams, Trainer};
 use crate::algo::PrepareContext;
 use crate::model::{ExecFailures, FailedRobots, FailureModel};
@@ -56,6 +57,21 @@ pub fn report(epochs: u64) -> anyhow::Result<String> {
     let steps = log.total_robot_steps();
     out += &format!(
         "ce_pg training, same cell, {epochs} epochs: {secs:.2} s, {steps} robot-steps, {:.3e} robot-steps/s, final mean policy entropy {:.3}\n",
+        steps as f64 / secs,
+        log.tail_means().metric
+    );
+    let sac = MsacParams {
+        epochs,
+        ..MsacParams::default()
+    };
+    let t0 = std::time::Instant::now();
+    let mut tr = SacTrainer::new(&s, &sac, &ctx);
+    let log = tr.train();
+    let secs = t0.elapsed().as_secs_f64();
+    let steps = log.total_robot_steps();
+    out += &format!(
+        "msac_searcher training, same cell, {epochs} epochs (batch {}): {secs:.2} s, {steps} robot-steps, {:.3e} robot-steps/s, final mean squared TD error {:.3}\n",
+        sac.batch,
         steps as f64 / secs,
         log.tail_means().metric
     );

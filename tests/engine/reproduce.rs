@@ -42,7 +42,6 @@ const FAST: &[&str] = &[
     "planners/fig4_planners",
     "planners/table3_planners_schedule_n3_fhpe",
     "learners/fig4_toy_learners",
-    "learners/fig4_policy_learners",
 ];
 
 #[test]

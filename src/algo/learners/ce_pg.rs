@@ -32,17 +32,17 @@
 
 use super::encoder::HistoryEncoder;
 use super::episode::{Actor, EpisodeCollector, Rewards, Trajectory};
+use super::softmax_policy::{draw, SoftmaxPolicy};
 use super::training::{json_f64, TrainingLog};
 use super::weights::LearnerWeights;
 use crate::algo::{Algorithm, Artifact, ParamProblems, PrepareContext, Prepared};
 use crate::graph::{Graph, NodeId};
 use crate::model::{FailureModel, Scenario};
 use crate::nn::{clip_grad_norm, softmax, Mlp, Optimizer, OptimizerKind};
-use crate::policy::{pad_paths, paths_to_json, Controller, ControllerFactory, Policy};
-use crate::rng::{stream, unit_f64, Purpose};
+use crate::policy::{pad_paths, paths_to_json, Policy};
+use crate::rng::{stream, Purpose};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
-use std::sync::Arc;
 
 /// Parameters of `ce_pg` (all optional).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -168,12 +168,7 @@ impl Algorithm for CePg {
         }
         let mut stand_in = greedy;
         pad_paths(&mut stand_in, s.t_max);
-        let sampled = SoftmaxPolicy {
-            nets: Arc::new(tr.nets),
-            encoder: tr.encoder,
-            graph: s.graph.clone(),
-            starts: s.starts.clone(),
-        };
+        let sampled = SoftmaxPolicy::new(tr.nets, tr.encoder, s);
         Ok(Prepared {
             policy: Policy::Controller(Box::new(sampled)),
             extras,
@@ -217,19 +212,6 @@ struct PolicyActor<'t> {
     recs: &'t mut [PgRecord],
     z: &'t mut Vec<f64>,
     scores: &'t mut Vec<f64>,
-}
-
-/// The index drawn from `probs` by one uniform number.
-fn draw(probs: &[f64], rng: &mut ChaCha8Rng) -> usize {
-    let u = unit_f64(rng);
-    let mut acc = 0.0;
-    for (i, &p) in probs.iter().enumerate() {
-        acc += p;
-        if u < acc {
-            return i;
-        }
-    }
-    probs.len() - 1
 }
 
 impl Actor for PolicyActor<'_> {
@@ -526,59 +508,6 @@ impl<'a> PgTrainer<'a> {
     }
 }
 
-/// The trained policies, sampled at test time: every functioning robot
-/// draws its move from its own softmax policy on its own history.
-struct SoftmaxPolicy {
-    nets: Arc<Vec<Mlp>>,
-    encoder: HistoryEncoder,
-    graph: Arc<Graph>,
-    starts: Vec<NodeId>,
-}
-
-impl ControllerFactory for SoftmaxPolicy {
-    fn start(&self, rng: ChaCha8Rng) -> Box<dyn Controller + '_> {
-        let mut z = Vec::new();
-        for (net, &p0) in self.nets.iter().zip(&self.starts) {
-            self.encoder.start(net, p0, &mut z);
-        }
-        Box::new(SoftmaxController {
-            policy: self,
-            z,
-            rng,
-            scores: Vec::new(),
-            probs: Vec::new(),
-        })
-    }
-}
-
-struct SoftmaxController<'p> {
-    policy: &'p SoftmaxPolicy,
-    z: Vec<f64>,
-    rng: ChaCha8Rng,
-    scores: Vec<f64>,
-    probs: Vec<f64>,
-}
-
-impl Controller for SoftmaxController<'_> {
-    fn step(&mut self, t: u32, positions: &[NodeId], next: &mut [NodeId]) {
-        let pol = self.policy;
-        for (i, net) in pol.nets.iter().enumerate() {
-            let h = net.hidden();
-            let zi = &mut self.z[i * h..(i + 1) * h];
-            if t > 1 {
-                // the robot's own node at t - 1 joins its history
-                pol.encoder.advance(net, positions[i], zi);
-            }
-            pol.encoder
-                .scores(net, &pol.graph, positions[i], zi, &mut self.scores, None);
-            self.probs.resize(self.scores.len(), 0.0);
-            softmax(&self.scores, &mut self.probs);
-            let k = draw(&self.probs, &mut self.rng);
-            next[i] = pol.graph.closed_neighbourhood(positions[i])[k] as NodeId;
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -586,9 +515,10 @@ mod tests {
     use crate::label::Label;
     use crate::model::{CaptureRule, ExecFailures, FailedRobots, Motion, TargetModel};
     use crate::nn::mlp::tests::{clear_kinks, derivative, fd_agrees, fd_step, rel_err};
-    use crate::rng::below;
+    use crate::rng::{below, unit_f64};
     use proptest::prelude::*;
     use rand_core::SeedableRng;
+    use std::sync::Arc;
 
     /// A random connected graph on `n` nodes: a random tree plus a chord or two.
     fn random_graph(n: usize, rng: &mut ChaCha8Rng) -> Graph {

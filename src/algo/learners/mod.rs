@@ -8,16 +8,20 @@
 //!   `rmures eval` loads;
 //! - [`training`]: the learning log and curve CSV;
 //! - [`replay`]: the seeded replay buffer of the off-policy learners;
+//! - [`softmax_policy`]: per-robot softmax policies sampled at test time;
 //! - [`distribution`]: categorical cost-to-go distributions (support, C51
 //!   projection, Bellman target) for the distributional learners;
 //! - [`vdn`]: V2DN and VDN (value decomposition, paper Algorithm 1);
-//! - [`ce_pg`]: CE-PG (REINFORCE with a cross-entropy dispersion term).
+//! - [`ce_pg`]: CE-PG (REINFORCE with a cross-entropy dispersion term);
+//! - [`msac_searcher`]: mSAC-Searcher (decentralised soft actor-critic).
 
 pub mod ce_pg;
 pub mod distribution;
 pub mod encoder;
 pub mod episode;
+pub mod msac_searcher;
 pub mod replay;
+pub mod softmax_policy;
 pub mod training;
 pub mod vdn;
 pub mod weights;

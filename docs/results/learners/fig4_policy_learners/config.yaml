@@ -49,6 +49,8 @@ sweep:
   - ce_pg:
       epochs: 30000
       dispersion: 50.0
+  - msac_searcher:
+      epochs: 30000
   failure.in_execution:
   - 0.1
   - 0.2
