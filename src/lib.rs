@@ -14,7 +14,12 @@
 //! - [`policy`]: what the engine runs (fixed paths or a controller);
 //! - [`algo`]: the [`algo::Algorithm`] trait, the registry and the searchers;
 //! - [`nn`]: small MLPs with hand-written backprop, mixers, optimizers;
-//! - [`runner`] and [`report`]: running an experiment and writing its files.
+//! - [`runner`] and [`report`]: running an experiment and writing its files;
+//! - [`resume`], [`store`], [`atomic`]: run directories that keep every cell
+//!   the moment it is done and resume after an interruption ([`cancel`],
+//!   [`signals`]), with a progress display ([`progress`]);
+//! - [`shard`], [`merge`], [`slurm`]: a sweep split into shards, on one
+//!   machine or as a SLURM job array, merged into the same bytes.
 //!
 //! ```
 //! let yaml = r#"
@@ -37,18 +42,27 @@
 #![warn(missing_docs)]
 
 pub mod algo;
+pub mod atomic;
 pub mod bench;
+pub mod cancel;
 pub mod config;
 pub mod exact;
 pub mod graph;
 pub mod label;
+pub mod merge;
 pub mod model;
 pub mod montecarlo;
 pub mod nn;
 pub mod paper;
 pub mod policy;
+pub mod progress;
 pub mod report;
+pub mod resume;
 pub mod rng;
 pub mod runner;
+pub mod shard;
+pub mod signals;
 pub mod sim;
+pub mod slurm;
+pub mod store;
 pub mod tagged;

@@ -1,12 +1,16 @@
 //! The `rmures` command line: parse, call the library, print.
 
 use clap::{Parser, Subcommand};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rmures::cancel::{Cancel, Interrupted};
 use rmures::config::{self, Override};
-use rmures::runner::{self, CellResult, RunObserver, RunOptions};
+use rmures::resume::{DirOptions, DirRun};
+use rmures::runner::{self, RunOptions};
+use rmures::shard::Shard;
+use rmures::store::Opening;
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Duration;
 
 /// Resilient multirobot efficient search experiments, declarative and deterministic.
 ///
@@ -24,6 +28,10 @@ struct Cli {
 const EXAMPLES: &str = "Examples:
   rmures run experiments/quickstart.yaml
   rmures run experiments/quickstart.yaml --set robots.count=5 --set failure.predeployment=0.2
+  rmures run experiments/table2_planners.yaml        # Ctrl-C, then the same command resumes
+  rmures run experiments/table2.yaml --shard 0/2 --out runs/t2-a   # half the cells (the other: 1/2)
+  rmures merge runs/t2-a runs/t2-b --out runs/table2
+  rmures slurm experiments/table2.yaml --out runs/table2 --tasks 8 --time 02:00:00 --submit
   rmures validate experiments/quickstart.yaml
   rmures graph museum
   rmures graph office --dot > office.dot
@@ -38,11 +46,102 @@ enum Command {
     /// Writes results.json (deterministic: a rerun gives the same bytes),
     /// results.csv, config.yaml (the resolved experiment, rerunnable) and
     /// timings.json into the output directory.
+    ///
+    /// Every cell is kept in DIR/cells/ the moment it is done. Interrupted
+    /// (Ctrl-C, SIGTERM, a kill, a full disk), the same command resumes:
+    /// finished cells are reused, the rest run, and results.json is byte for
+    /// byte that of an uninterrupted run. A directory holding another
+    /// experiment is refused (--force replaces it).
+    ///
+    /// Examples:
+    ///   rmures run experiments/table2_planners.yaml
+    ///   rmures run experiments/table2.yaml --shard 1/4 --out runs/t2-shard1
     Run {
         /// The experiment YAML file.
         file: PathBuf,
         #[command(flatten)]
         args: RunArgs,
+        /// Run only shard I of K: the cells whose index i has i mod K = I
+        /// (merge the shards' directories with `rmures merge`).
+        #[arg(long, value_name = "I/K")]
+        shard: Option<Shard>,
+        /// Replace the output directory's earlier results (another
+        /// experiment's, or this one's: every cell runs again).
+        #[arg(long)]
+        force: bool,
+    },
+    /// Assemble shard directories (of `run --shard`, or SLURM tasks) into one run directory.
+    ///
+    /// The inputs must hold the same experiment, computed by the same build
+    /// of rmures, and together every cell; the output's results.json is then
+    /// byte for byte that of one run of the whole sweep, and the output is a
+    /// complete run directory (`rmures run` on it reuses every cell).
+    ///
+    /// Example:
+    ///   rmures run exp.yaml --shard 0/2 --out runs/a
+    ///   rmures run exp.yaml --shard 1/2 --out runs/b
+    ///   rmures merge runs/a runs/b --out runs/exp
+    Merge {
+        /// The run directories to merge.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// The run directory to write.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Replace another experiment's results in the output directory.
+        #[arg(long)]
+        force: bool,
+        /// Print no table.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Write (and submit) a SLURM job array that runs the sweep as K shards, and a merge job.
+    ///
+    /// Writes DIR/slurm/array.sbatch (task I runs shard I/K into
+    /// DIR/shards/I), DIR/slurm/merge.sbatch (merges them into DIR, after
+    /// the array succeeded: `--dependency=afterok`) and
+    /// DIR/slurm/experiment.yaml (the resolved experiment the tasks run).
+    /// With --submit, submits both with `sbatch --parsable` and prints the
+    /// job ids. After failed, cancelled or timed-out tasks, the same command
+    /// submits only the unfinished shards (and a new merge job); finished
+    /// cells are not redone.
+    ///
+    /// Examples:
+    ///   rmures slurm experiments/table3.yaml --out runs/table3 --tasks 16 --time 04:00:00 --submit
+    ///   rmures slurm exp.yaml --out runs/exp --tasks 4 --partition short --cpus 4 --sbatch=--mem=8G
+    Slurm {
+        /// The experiment YAML file.
+        file: PathBuf,
+        /// Override any field, as for `run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<Override>,
+        /// The run directory (the merged results land here).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Array tasks, one shard of the sweep each.
+        #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+        tasks: u32,
+        /// SLURM partition.
+        #[arg(long, value_name = "P")]
+        partition: Option<String>,
+        /// Time limit per task (HH:MM:SS; a task stopped by it keeps its finished cells).
+        #[arg(long, value_name = "HH:MM:SS")]
+        time: Option<String>,
+        /// CPUs per task (the run's --threads).
+        #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=1024))]
+        cpus: u16,
+        /// An extra #SBATCH line for both scripts, e.g. `--sbatch=--mem=4G` (repeatable).
+        #[arg(long = "sbatch", value_name = "OPTION", allow_hyphen_values = true)]
+        extra: Vec<String>,
+        /// The rmures binary the tasks run [default: this one].
+        #[arg(long, value_name = "PATH")]
+        rmures: Option<PathBuf>,
+        /// Submit the array and the merge job with sbatch.
+        #[arg(long)]
+        submit: bool,
+        /// Replace the directory's earlier results and shards.
+        #[arg(long)]
+        force: bool,
     },
     /// Evaluate a learner's trained weights (a run's `cellNNN-weights.json`) on another experiment.
     ///
@@ -133,6 +232,12 @@ struct RunArgs {
 }
 
 impl RunArgs {
+    /// `--out`, or `runs/<name>`.
+    fn dir(&self, name: &str) -> PathBuf {
+        self.out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("runs").join(name))
+    }
     fn options(&self) -> RunOptions {
         RunOptions {
             threads: self.threads.map(usize::from),
@@ -151,27 +256,6 @@ enum BenchWhat {
     Training,
     /// Everything.
     All,
-}
-
-struct Progress {
-    bar: ProgressBar,
-}
-
-impl RunObserver for Progress {
-    fn cell_started(&self, cell: &config::Cell, episodes: u64) {
-        self.bar
-            .set_message(format!("cell {} {}", cell.index, cell.label()));
-        self.bar.set_length(
-            self.bar
-                .length()
-                .unwrap_or(0)
-                .max(self.bar.position() + episodes),
-        );
-    }
-    fn episodes_done(&self, n: u64) {
-        self.bar.inc(n);
-    }
-    fn cell_finished(&self, _cell: &config::Cell, _r: &CellResult) {}
 }
 
 fn init_logging() {
@@ -196,6 +280,95 @@ fn main() -> ExitCode {
     }
 }
 
+/// This command line, to repeat it (arguments quoted where the shell needs it).
+fn this_command() -> String {
+    let quote = |a: String| {
+        if !a.is_empty()
+            && a.bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b"-_./=:,+@%".contains(&b))
+        {
+            a
+        } else {
+            format!("'{}'", a.replace('\'', r"'\''"))
+        }
+    };
+    std::iter::once("rmures".to_string())
+        .chain(std::env::args().skip(1).map(quote))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The one line printed when a run stops on a signal.
+fn interrupted_line(signal: i32, dir: &Path) -> String {
+    format!(
+        "interrupted by {}: the finished cells are kept in {}; to resume, run the same command again: {}",
+        Interrupted { signal }.signal_name(),
+        dir.display(),
+        this_command()
+    )
+}
+
+/// `rmures run`: a resumable run directory, stopped cleanly by SIGINT/SIGTERM.
+fn run_in_dir(
+    exp: &config::Experiment,
+    args: &RunArgs,
+    shard: Option<Shard>,
+    force: bool,
+) -> anyhow::Result<()> {
+    let dir = args.dir(&exp.name);
+    let cancel = Cancel::new();
+    let shown = dir.clone();
+    rmures::signals::install(cancel.clone(), Duration::from_millis(500), move |sig| {
+        interrupted_line(sig, &shown)
+    })?;
+    let run = DirRun::open(&dir, exp, &DirOptions { force, shard })?;
+    let selected = run.selected().len();
+    if !args.quiet {
+        let d = dir.display();
+        match run.opening() {
+            Opening::Resumed if run.reused() > 0 => eprintln!(
+                "resuming {d}: {} of {selected} cells already done, reused",
+                run.reused()
+            ),
+            Opening::Recompute(why) => eprintln!("note: {d}: {why}; every cell runs again"),
+            Opening::Replaced(what) => eprintln!("replacing {what} in {d} (--force)"),
+            _ => {}
+        }
+    }
+    let progress = rmures::progress::Progress::new(args.quiet);
+    let opts = RunOptions {
+        cancel: cancel.clone(),
+        ..args.options()
+    };
+    let result = run.run(&opts, &progress);
+    progress.finish();
+    let done = match result {
+        Ok(done) => done,
+        Err(e) => match e.downcast_ref::<Interrupted>() {
+            Some(i) => cancel.exit(i.signal, &interrupted_line(i.signal, &dir)),
+            None => return Err(e),
+        },
+    };
+    if args.quiet {
+        return Ok(());
+    }
+    print!("{}", rmures::report::table(&done.output));
+    let counts = format!(
+        "{} cells: {} run now, {} reused",
+        selected, done.ran, done.reused
+    );
+    match shard {
+        Some(s) if !done.complete() => println!(
+            "shard {s} done ({counts}) in {}; the directory holds {} of the {} cells: assemble the shards with `rmures merge DIR... --out DIR`",
+            dir.display(),
+            done.held,
+            done.total
+        ),
+        _ => println!("wrote {} ({counts})", dir.join("results.json").display()),
+    }
+    Ok(())
+}
+
 /// Writes a run's files (to `--out`, or `runs/<default_dir>`) and prints its table.
 fn write_and_print(
     args: &RunArgs,
@@ -203,10 +376,7 @@ fn write_and_print(
     output: &runner::RunOutput,
     default_dir: &str,
 ) -> anyhow::Result<()> {
-    let dir = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("runs").join(default_dir));
+    let dir = args.dir(default_dir);
     rmures::report::write_run(&dir, exp, output)?;
     if !args.quiet {
         print!("{}", rmures::report::table(output));
@@ -217,22 +387,100 @@ fn write_and_print(
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::Run { file, args } => {
+        Command::Run {
+            file,
+            args,
+            shard,
+            force,
+        } => {
             let exp = config::load(&file, &args.sets)?;
-            let total: u64 = exp.cells.iter().map(|c| c.raw.evaluation.runs).sum();
-            let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
-            if args.quiet || !std::io::stderr().is_terminal() {
-                bar.set_draw_target(ProgressDrawTarget::hidden());
+            run_in_dir(&exp, &args, shard, force)
+        }
+        Command::Merge {
+            dirs,
+            out,
+            force,
+            quiet,
+        } => {
+            let merged = rmures::merge::merge(&dirs, &out, force)?;
+            if !quiet {
+                print!("{}", rmures::report::table(&merged.output));
+                println!(
+                    "merged {} cells from {} directories into {}",
+                    merged.output.cells.len(),
+                    dirs.len(),
+                    out.join("results.json").display()
+                );
             }
-            bar.set_style(
-                ProgressStyle::with_template(
-                    "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} episodes {msg}",
-                )
-                .expect("valid template"),
+            Ok(())
+        }
+        Command::Slurm {
+            file,
+            sets,
+            out,
+            tasks,
+            partition,
+            time,
+            cpus,
+            extra,
+            rmures,
+            submit,
+            force,
+        } => {
+            let exp = config::load(&file, &sets)?;
+            let rmures = match rmures {
+                Some(p) => p,
+                None => std::env::current_exe()?,
+            };
+            let opts = rmures::slurm::SlurmOptions {
+                tasks: tasks as usize,
+                partition,
+                time,
+                cpus: cpus as usize,
+                extra,
+                rmures,
+                force,
+            };
+            let plan = rmures::slurm::write(&exp, &out, &opts)?;
+            println!(
+                "wrote {} ({} tasks, {} cells) and {}",
+                plan.array.display(),
+                plan.tasks,
+                exp.cells.len(),
+                plan.merge.display()
             );
-            let output = runner::run(&exp, &args.options(), &Progress { bar: bar.clone() })?;
-            bar.finish_and_clear();
-            write_and_print(&args, &exp, &output, &exp.name)
+            if !submit {
+                println!(
+                    "submit with: {} --submit\n  (or by hand: jid=$(sbatch --parsable {}) && sbatch --dependency=afterok:$jid {})",
+                    this_command(),
+                    plan.array.display(),
+                    plan.merge.display()
+                );
+                return Ok(());
+            }
+            let sub = rmures::slurm::submit(&plan)?;
+            let logs = plan.dir.join("slurm/logs");
+            match (&sub.array, &sub.merge) {
+                (None, None) => println!(
+                    "nothing to submit: {} already holds every cell and the merged results",
+                    plan.dir.display()
+                ),
+                (None, Some(m)) => println!(
+                    "every shard is complete; submitted merge job {m}\nwatch: squeue -j {m}   logs: {}\nresults: {} once it has run",
+                    logs.display(),
+                    plan.dir.join("results.json").display()
+                ),
+                (Some((a, ids)), m) => {
+                    let m = m.as_deref().unwrap_or("-");
+                    println!(
+                        "submitted job array {a} (tasks {}) and merge job {m} (runs once every task succeeded)\nwatch: squeue -j {a},{m}   logs: {}\nresults: {} once job {m} has run; after failed or timed-out tasks, run this command again (finished cells are not redone)",
+                        rmures::slurm::ranges(ids),
+                        logs.display(),
+                        plan.dir.join("results.json").display()
+                    );
+                }
+            }
+            Ok(())
         }
         Command::Eval { policy, file, args } => {
             let weights = rmures::algo::LearnerWeights::load(&policy)?;

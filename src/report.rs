@@ -22,9 +22,14 @@ struct ResultsFile<'a> {
 
 /// The bytes of results.json.
 pub fn results_json(exp: &Experiment, out: &RunOutput) -> String {
+    results_json_named(&exp.name, out)
+}
+
+/// The bytes of results.json of an experiment called `name`.
+pub fn results_json_named(name: &str, out: &RunOutput) -> String {
     let v = serde_json::to_value(ResultsFile {
         rmures_version: env!("CARGO_PKG_VERSION"),
-        name: &exp.name,
+        name,
         cells: &out.cells,
     })
     .expect("results serialise");
@@ -137,12 +142,38 @@ pub fn resolved_yaml(exp: &Experiment) -> String {
 
 /// Writes every output file into `dir` (created if needed).
 pub fn write_run(dir: &Path, exp: &Experiment, out: &RunOutput) -> anyhow::Result<Vec<PathBuf>> {
+    write_files(dir, &exp.name, resolved_yaml(exp).as_bytes(), out)
+}
+
+/// The files of a run directory (results.json, results.csv, config.yaml,
+/// timings.json, the cells' artefacts) and their names.
+pub const RUN_FILES: [&str; 4] = ["results.json", "results.csv", "config.yaml", "timings.json"];
+
+/// True if `name` is a cell artefact's file name in a run directory (`cell012-weights.json`).
+pub fn is_artifact_name(name: &str) -> bool {
+    name.len() > 8
+        && name.starts_with("cell")
+        && name[4..7].bytes().all(|b| b.is_ascii_digit())
+        && name.as_bytes()[7] == b'-'
+}
+
+/// As [`write_run`], for an experiment called `name` whose resolved
+/// config.yaml is `config_yaml` (a merge of shards has no [`Experiment`]).
+pub fn write_files(
+    dir: &Path,
+    name: &str,
+    config_yaml: &[u8],
+    out: &RunOutput,
+) -> anyhow::Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir)
         .with_context(|| format!("cannot create output directory {}", dir.display()))?;
     let mut files: Vec<(String, Vec<u8>)> = vec![
-        ("results.json".into(), results_json(exp, out).into_bytes()),
+        (
+            "results.json".into(),
+            results_json_named(name, out).into_bytes(),
+        ),
         ("results.csv".into(), results_csv(out).into_bytes()),
-        ("config.yaml".into(), resolved_yaml(exp).into_bytes()),
+        ("config.yaml".into(), config_yaml.to_vec()),
         (
             "timings.json".into(),
             (serde_json::to_string_pretty(&out.timings).unwrap_or_default() + "\n").into_bytes(),
@@ -151,24 +182,16 @@ pub fn write_run(dir: &Path, exp: &Experiment, out: &RunOutput) -> anyhow::Resul
     for (cell, a) in &out.artifacts {
         files.push((format!("cell{cell:03}-{}", a.file_name), a.contents.clone()));
     }
-    // write everything to temporary names first, then rename into place
-    let mut written = Vec::new();
-    for (name, bytes) in &files {
-        let tmp = dir.join(format!(".{name}.partial"));
-        std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
-        written.push((tmp, dir.join(name)));
-    }
-    for (tmp, fin) in &written {
-        std::fs::rename(tmp, fin).with_context(|| format!("cannot write {}", fin.display()))?;
-    }
-    Ok(written.into_iter().map(|(_, f)| f).collect())
+    // everything to temporary names first, then renamed into place
+    crate::atomic::write_all(dir, &files)
 }
 
 fn f3(v: Option<f64>) -> String {
     v.map(|x| format!("{x:.3}")).unwrap_or_else(|| "-".into())
 }
 
-/// A readable table of the cells.
+/// A readable table of the cells; cells reused from an earlier run are
+/// marked `*` and counted below the table.
 pub fn table(out: &RunOutput) -> String {
     let mut rows: Vec<[String; 11]> = vec![[
         "cell",
@@ -184,7 +207,13 @@ pub fn table(out: &RunOutput) -> String {
         "P(capture)",
     ]
     .map(String::from)];
-    for c in &out.cells {
+    let reused = out.timings.iter().filter(|t| t.reused).count();
+    for (i, c) in out.cells.iter().enumerate() {
+        let mark = if out.timings.get(i).is_some_and(|t| t.reused) {
+            "*"
+        } else {
+            ""
+        };
         let sweep = if c.sweep.is_empty() {
             "-".to_string()
         } else {
@@ -196,7 +225,7 @@ pub fn table(out: &RunOutput) -> String {
         };
         let p = c.exact_capture_probability.unwrap_or(c.capture_rate);
         rows.push([
-            c.cell.to_string(),
+            format!("{}{mark}", c.cell),
             sweep,
             c.algorithm.clone(),
             c.robots.to_string(),
@@ -243,6 +272,13 @@ pub fn table(out: &RunOutput) -> String {
                     .join("  ")
             );
         }
+    }
+    if reused > 0 {
+        let _ = writeln!(
+            s,
+            "* reused from an earlier run of this directory: {reused} of {} cells",
+            out.cells.len()
+        );
     }
     s
 }

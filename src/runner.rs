@@ -2,9 +2,13 @@
 //! Monte Carlo and, where the policy is fixed paths, exactly.
 //!
 //! The runner is the library form of `rmures run`; the CLI only adds a
-//! progress bar (through [`RunObserver`]) and writes the files.
+//! progress bar (through [`RunObserver`]) and writes the files. [`run_each`]
+//! hands every cell over the moment it is done (what a resumable run
+//! directory, [`crate::resume`], keeps on disk) and stops before the next
+//! cell once [`RunOptions::cancel`] is raised.
 
 use crate::algo::{Artifact, LearnerWeights, PrepareContext, Prepared, SharedPlanners};
+use crate::cancel::Cancel;
 use crate::config::{Cell, Experiment};
 use crate::exact::{self, ExactLimits, ExactResult};
 use crate::model::Scenario;
@@ -12,7 +16,7 @@ use crate::model::{CaptureRule, ExecFailures, FailedRobots, Motion};
 use crate::montecarlo::{self, McStats, Totals};
 use crate::policy::Policy;
 use anyhow::Context as _;
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize};
 use std::time::Instant;
 
 /// How to run.
@@ -22,11 +26,20 @@ pub struct RunOptions {
     pub threads: Option<usize>,
     /// Bounds on exact evaluation.
     pub exact_limits: ExactLimits,
+    /// Raised to stop before the next cell (the run fails with
+    /// [`crate::cancel::Interrupted`]).
+    pub cancel: Cancel,
 }
 
 /// Hears about progress; `()` hears nothing.
 pub trait RunObserver: Sync {
-    /// A cell starts; `episodes` Monte Carlo runs will follow.
+    /// A sweep of `cells` cells starts, `reused` of them already done before.
+    fn sweep_started(&self, _cells: usize, _reused: usize) {}
+    /// A cell is taken as done from an earlier run.
+    fn cell_reused(&self, _cell: &Cell) {}
+    /// A cell begins: its policy is trained or planned.
+    fn cell_preparing(&self, _cell: &Cell) {}
+    /// A cell's policy is ready; `episodes` Monte Carlo runs will follow.
     fn cell_started(&self, _cell: &Cell, _episodes: u64) {}
     /// `n` more episodes are done.
     fn episodes_done(&self, _n: u64) {}
@@ -37,7 +50,10 @@ pub trait RunObserver: Sync {
 impl RunObserver for () {}
 
 /// One row of results.json. Field names are the interface other tools rely on.
-#[derive(Debug, Clone, Serialize)]
+///
+/// It reads back from its own JSON to the same value (a resumed run's cells
+/// come from disk), so serialising a read-back row gives the same bytes.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CellResult {
     /// Index in the sweep.
     pub cell: usize,
@@ -67,7 +83,8 @@ pub struct CellResult {
     /// The capture rule.
     pub capture: CaptureRule,
     /// Target motion name.
-    pub target_motion: &'static str,
+    #[serde(deserialize_with = "motion_by_name")]
+    pub target_motion: StaticName,
     /// Number of targets `K`.
     pub targets: usize,
     /// Horizon.
@@ -97,7 +114,11 @@ pub struct CellResult {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub targets_captured_ci95_half_width: Option<f64>,
     /// `K > 1`: exact expected number caught (fixed paths), else null.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "present"
+    )]
     pub exact_mean_targets_captured: Option<Option<f64>>,
     /// Why there is no exact figure, when there is none.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -107,8 +128,33 @@ pub struct CellResult {
     pub extras: serde_json::Map<String, serde_json::Value>,
 }
 
+/// A present field, even `null`, is `Some` (serde would read `null` as `None`).
+fn present<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Option<f64>>, D::Error> {
+    Option::<f64>::deserialize(d).map(Some)
+}
+
+/// A built-in name. (An alias, so that serde does not take the `'static`
+/// for a borrow from the input: rows read back from any JSON.)
+pub type StaticName = &'static str;
+
+/// The static name of a target motion, as [`motion_name`] writes it.
+fn motion_by_name<'de, D: Deserializer<'de>>(d: D) -> Result<&'static str, D::Error> {
+    let name = String::deserialize(d)?;
+    MOTION_NAMES
+        .into_iter()
+        .find(|m| *m == name)
+        .ok_or_else(|| serde::de::Error::unknown_variant(&name, &MOTION_NAMES))
+}
+
+const MOTION_NAMES: [&str; 4] = [
+    "random_walk",
+    "stationary",
+    "reactive_adversarial",
+    "matrix",
+];
+
 /// Wall-clock figures, kept apart from results.json so reruns compare equal.
-#[derive(Debug, Clone, Default, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct CellTiming {
     /// Cell index.
     pub cell: usize,
@@ -122,8 +168,12 @@ pub struct CellTiming {
     pub robot_steps_per_second: f64,
     /// A planner's own figures (solver calls, limits hit), counted since the
     /// planner was built: cells that share one (a row of `rho` values) count on.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub planner: Option<serde_json::Value>,
+    /// True if the cell was done by an earlier run of the same directory
+    /// (the figures above are that run's).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub reused: bool,
 }
 
 /// Everything a run produced.
@@ -138,12 +188,12 @@ pub struct RunOutput {
 }
 
 fn motion_name(m: &Motion) -> &'static str {
-    match m {
-        Motion::RandomWalk => "random_walk",
-        Motion::Stationary => "stationary",
-        Motion::ReactiveAdversarial => "reactive_adversarial",
-        Motion::Matrix(_) => "matrix",
-    }
+    MOTION_NAMES[match m {
+        Motion::RandomWalk => 0,
+        Motion::Stationary => 1,
+        Motion::ReactiveAdversarial => 2,
+        Motion::Matrix(_) => 3,
+    }]
 }
 
 fn uniform(v: &[f64]) -> bool {
@@ -167,7 +217,26 @@ pub fn run(
     obs: &dyn RunObserver,
 ) -> anyhow::Result<RunOutput> {
     let planners = SharedPlanners::default();
-    run_cells(exp, opts, &|cell| run_cell(cell, opts, obs, &planners), obs)
+    collect(exp, opts, &|cell| run_cell(cell, opts, obs, &planners), obs)
+}
+
+/// Runs `cells` (some of an experiment's, in order) and hands each one's
+/// result to `done` the moment it is finished; stops with
+/// [`crate::cancel::Interrupted`] before the next cell once `opts.cancel` is raised.
+pub fn run_each(
+    cells: &[&Cell],
+    opts: &RunOptions,
+    obs: &dyn RunObserver,
+    done: &mut (dyn FnMut(&Cell, CellRun) -> anyhow::Result<()> + Send),
+) -> anyhow::Result<()> {
+    let planners = SharedPlanners::default();
+    drive(
+        cells,
+        opts,
+        &|cell| run_cell(cell, opts, obs, &planners),
+        obs,
+        done,
+    )
 }
 
 /// Evaluates a trained policy (a learner's `weights.json`) on every cell
@@ -205,38 +274,69 @@ pub fn eval_weights(
             obs,
         )
     };
-    run_cells(exp, opts, &each, obs)
+    collect(exp, opts, &each, obs)
 }
 
 /// One cell's result, timing and files.
 pub type CellRun = (CellResult, CellTiming, Vec<Artifact>);
 
-fn run_cells(
+impl RunOutput {
+    /// Cells' runs, in the order given, as one output.
+    pub fn from_runs(runs: impl IntoIterator<Item = CellRun>) -> Self {
+        let mut out = RunOutput {
+            cells: Vec::new(),
+            timings: Vec::new(),
+            artifacts: Vec::new(),
+        };
+        for (r, t, a) in runs {
+            out.artifacts.extend(a.into_iter().map(|x| (r.cell, x)));
+            out.cells.push(r);
+            out.timings.push(t);
+        }
+        out
+    }
+}
+
+/// Runs every cell of `exp` with `each` into one output.
+fn collect(
     exp: &Experiment,
     opts: &RunOptions,
     each: &(dyn Fn(&Cell) -> anyhow::Result<CellRun> + Sync),
     obs: &dyn RunObserver,
 ) -> anyhow::Result<RunOutput> {
+    let cells: Vec<&Cell> = exp.cells.iter().collect();
+    let mut runs = Vec::with_capacity(cells.len());
+    drive(&cells, opts, each, obs, &mut |_, run| {
+        runs.push(run);
+        Ok(())
+    })?;
+    Ok(RunOutput::from_runs(runs))
+}
+
+/// Runs `cells` one after the other (each in parallel inside) in a pool of
+/// `opts.threads`, checking `opts.cancel` before each.
+fn drive(
+    cells: &[&Cell],
+    opts: &RunOptions,
+    each: &(dyn Fn(&Cell) -> anyhow::Result<CellRun> + Sync),
+    obs: &dyn RunObserver,
+    done: &mut (dyn FnMut(&Cell, CellRun) -> anyhow::Result<()> + Send),
+) -> anyhow::Result<()> {
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(t) = opts.threads {
         builder = builder.num_threads(t);
     }
     let pool = builder.build().context("cannot start worker threads")?;
     pool.install(|| {
-        let mut out = RunOutput {
-            cells: Vec::new(),
-            timings: Vec::new(),
-            artifacts: Vec::new(),
-        };
-        for cell in &exp.cells {
-            let (r, t, a) =
+        for &cell in cells {
+            opts.cancel.check()?;
+            obs.cell_preparing(cell);
+            let run =
                 each(cell).with_context(|| format!("cell {} ({})", cell.index, cell.label()))?;
-            obs.cell_finished(cell, &r);
-            out.cells.push(r);
-            out.timings.push(t);
-            out.artifacts.extend(a.into_iter().map(|x| (cell.index, x)));
+            obs.cell_finished(cell, &run.0);
+            done(cell, run)?;
         }
-        Ok(out)
+        Ok(())
     })
 }
 
@@ -312,6 +412,7 @@ pub fn evaluate_cell(
             Policy::Controller(f) => f.stats(),
             Policy::FixedPaths(_) => None,
         },
+        reused: false,
     };
     let result = cell_result(cell, name, &totals, exact, exact_skipped, prepared.extras);
     Ok((result, timing, prepared.artifacts))

@@ -73,6 +73,7 @@ pub fn absolutize(spec: &mut GraphSpec, ctx: &GraphContext) {
 
 /// Loads a graph YAML file (also used for the built-ins, with `name` as the file).
 pub fn parse_graph_yaml(file: &str, text: &str, fallback: &str) -> Result<Graph, Problem> {
+    super::check_depth(file, text)?;
     let gf: GraphFile = serde_yaml::from_str(text).map_err(|e| Problem::from_yaml(file, &e))?;
     gf.build(fallback)
         .map_err(|e| Problem::new(file, e.to_string()))

@@ -7,6 +7,7 @@
 //! once, each with its file, line and column where known; nothing runs until
 //! the whole experiment is valid.
 
+pub mod depth;
 pub mod error;
 pub mod graphs;
 pub mod locate;
@@ -95,6 +96,7 @@ pub fn read_text_file(path: &Path) -> Result<String, String> {
 
 /// Parses YAML text as an experiment (stage one only), for tests and tools.
 pub fn parse_str(file: &str, text: &str) -> Result<RawExperiment, ConfigError> {
+    check_depth(file, text)?;
     match serde_yaml::from_str::<RawExperiment>(text) {
         Ok(r) => Ok(r),
         Err(e) => {
@@ -114,6 +116,12 @@ pub fn parse_str(file: &str, text: &str) -> Result<RawExperiment, ConfigError> {
             .into())
         }
     }
+}
+
+/// Refuses text nested too deeply for the YAML parser to handle cheaply ([`depth`]).
+pub fn check_depth(file: &str, text: &str) -> Result<(), Problem> {
+    depth::check(text)
+        .map_err(|(line, column, message)| Problem::new(file, message).at(Some(line), Some(column)))
 }
 
 /// Loads and checks an experiment file with `--set` overrides applied in order.

@@ -31,6 +31,10 @@ impl std::str::FromStr for Override {
         }
         let value = if value.trim().is_empty() {
             Value::Null
+        } else if let Err((_, column, message)) = super::depth::check(value) {
+            return Err(format!(
+                "`{key}=...`: at column {column} the value is {message}"
+            ));
         } else {
             serde_yaml::from_str::<Value>(value)
                 .unwrap_or_else(|_| Value::String(value.to_string()))
