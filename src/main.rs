@@ -100,7 +100,7 @@ enum Command {
     /// Writes DIR/slurm/array.sbatch (task I runs shard I/K into
     /// DIR/shards/I), DIR/slurm/merge.sbatch (merges them into DIR, after
     /// the array succeeded: `--dependency=afterok`) and
-    /// DIR/slurm/experiment.yaml (the resolved experiment the tasks run).
+    /// DIR/slurm/FILE.yaml (the resolved experiment the tasks run).
     /// With --submit, submits both with `sbatch --parsable` and prints the
     /// job ids. After failed, cancelled or timed-out tasks, the same command
     /// submits only the unfinished shards (and a new merge job); finished

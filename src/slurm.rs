@@ -1,8 +1,8 @@
 //! `rmures slurm`: a sweep as a SLURM job array of shards plus a merge job.
 //!
-//! [`write`] puts three files in `DIR/slurm/`: `experiment.yaml` (the
-//! resolved experiment, so later edits of the original file cannot mix two
-//! experiments), `array.sbatch` (task `I` of `K` runs shard `I/K` into
+//! [`write`] puts three files in `DIR/slurm/`: `FILE.yaml` (the resolved
+//! experiment under the original file's name, so later edits of the
+//! original cannot mix two experiments), `array.sbatch` (task `I` of `K` runs shard `I/K` into
 //! `DIR/shards/I`) and `merge.sbatch` (merges the shards into `DIR`; it is
 //! submitted with `--dependency=afterok` on the array and killed if a task
 //! fails). [`submit`] submits them with `sbatch --parsable`, only the
@@ -120,7 +120,7 @@ pub fn shard_dir(dir: &Path, index: usize) -> PathBuf {
     dir.join("shards").join(index.to_string())
 }
 
-/// Writes `DIR/slurm/{experiment.yaml,array.sbatch,merge.sbatch}` for `exp`.
+/// Writes `DIR/slurm/{FILE.yaml,array.sbatch,merge.sbatch}` for `exp`.
 pub fn write(exp: &Experiment, dir: &Path, o: &SlurmOptions) -> anyhow::Result<Plan> {
     anyhow::ensure!(o.tasks >= 1, "--tasks must be at least 1");
     anyhow::ensure!(o.cpus >= 1, "--cpus must be at least 1");
@@ -151,7 +151,12 @@ pub fn write(exp: &Experiment, dir: &Path, o: &SlurmOptions) -> anyhow::Result<P
     let slurm = dir.join("slurm");
     std::fs::create_dir_all(slurm.join("logs"))
         .with_context(|| format!("cannot create {}", slurm.display()))?;
-    let experiment = slurm.join("experiment.yaml");
+    // the same file stem: a graph without a name is named after it
+    let stem = Path::new(&exp.file)
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("experiment");
+    let experiment = slurm.join(format!("{stem}.yaml"));
     crate::atomic::write(&experiment, config.as_bytes())?;
     let rmures = quote(&o.rmures.display().to_string());
     let k = o.tasks;

@@ -98,7 +98,10 @@ impl Cluster {
 
     fn logs(&self) -> String {
         let mut s = String::new();
-        for d in [self.dir.join("sweep/slurm/logs"), self.dir.join("again/slurm/logs")] {
+        for d in [
+            self.dir.join("sweep/slurm/logs"),
+            self.dir.join("again/slurm/logs"),
+        ] {
             for e in std::fs::read_dir(d).into_iter().flatten().flatten() {
                 s += &format!(
                     "--- {}\n{}\n",
@@ -107,7 +110,8 @@ impl Cluster {
                 );
             }
         }
-        let ctld = std::fs::read_to_string(self.dir.join("slurm/slurmctld.log")).unwrap_or_default();
+        let ctld =
+            std::fs::read_to_string(self.dir.join("slurm/slurmctld.log")).unwrap_or_default();
         let tail: Vec<&str> = ctld.lines().rev().take(30).collect();
         s += "--- slurmctld.log (last lines, newest first)\n";
         s += &tail.join("\n");
@@ -231,21 +235,33 @@ fn a_job_array_and_its_merge_match_a_local_run_and_survive_a_cancelled_task() {
         .output()
         .unwrap();
     assert!(cancel.status.success(), "{cancel:?}");
-    cluster.wait("the cancelled task and the killed merge job to leave the queue", Duration::from_secs(60), || {
-        let q = cluster.queue();
-        !q.contains(&format!("{array}_2 ")) && !q.contains(&first_merge)
-    });
+    cluster.wait(
+        "the cancelled task and the killed merge job to leave the queue",
+        Duration::from_secs(60),
+        || {
+            let q = cluster.queue();
+            !q.contains(&format!("{array}_2 ")) && !q.contains(&first_merge)
+        },
+    );
     let kept = records(&shard2);
     assert!(
         !kept.is_empty() && kept.len() < 3,
         "task 2 should have stopped mid-way with 1 or 2 of its 3 cells, has {}",
         kept.len()
     );
-    assert!(!d.join("again/results.json").exists(), "merged without shard 2");
+    assert!(
+        !d.join("again/results.json").exists(),
+        "merged without shard 2"
+    );
 
-    let out = cluster.rmures(&["slurm", "exp.yaml", "--out", "again", "--tasks", "4", "--submit"]);
+    let out = cluster.rmures(&[
+        "slurm", "exp.yaml", "--out", "again", "--tasks", "4", "--submit",
+    ]);
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("(tasks 2)"), "only shard 2 should be resubmitted:\n{text}");
+    assert!(
+        text.contains("(tasks 2)"),
+        "only shard 2 should be resubmitted:\n{text}"
+    );
     let merge = job_id(&text, "merge job ");
     cluster.wait("the second merge job", Duration::from_secs(120), || {
         d.join("again/results.json").exists() && !cluster.queue().contains(&merge)

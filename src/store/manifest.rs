@@ -91,8 +91,9 @@ impl Manifest {
 pub fn cell_key(cell: &Cell) -> String {
     let mut fields = serde_json::to_value(&cell.raw).unwrap_or_default();
     if let Some(m) = fields.as_object_mut() {
-        m.remove("name");
-        m.remove("graph");
+        // shift_remove keeps the other fields' order (remove would swap)
+        m.shift_remove("name");
+        m.shift_remove("graph");
     }
     let mut text = fields.to_string();
     text.push('\n');

@@ -11,5 +11,6 @@ mod determinism;
 mod docs_examples;
 mod exact_vs_mc;
 mod reproduce;
+mod resume;
 mod rules;
 mod sweeps;
