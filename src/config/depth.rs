@@ -35,15 +35,18 @@ pub fn too_deep(text: &str, max: usize) -> Option<(usize, usize, usize)> {
             indents.push(indent);
             i = indent;
             // `- - - x`: each dash opens a sequence one level deeper
-            while i + 1 < bytes.len() && bytes[i] == b'-' && bytes[i + 1] == b' ' {
+            loop {
+                if indents.len() > max {
+                    return Some((l + 1, i + 1, indents.len()));
+                }
+                if !(i + 1 < bytes.len() && bytes[i] == b'-' && bytes[i + 1] == b' ') {
+                    break;
+                }
                 indents.push(i + 1);
                 i += 2;
                 while i < bytes.len() && bytes[i] == b' ' {
                     i += 1;
                 }
-            }
-            if indents.len() > max {
-                return Some((l + 1, i + 1, indents.len()));
             }
         }
         let mut prev = b' '; // the last non-space byte before `i` on this line
@@ -102,7 +105,7 @@ mod tests {
         assert_eq!(too_deep(ok, 4), None);
         let deep = format!("a: {}{}\n", "[".repeat(70), "]".repeat(70));
         let (line, col, depth) = too_deep(&deep, MAX_DEPTH).unwrap();
-        assert_eq!((line, col, depth), (1, 4 + 64, 65));
+        assert_eq!((line, col, depth), (1, 67, 65));
         let block: String = (0..70).map(|i| format!("{}- \n", " ".repeat(i))).collect();
         assert_eq!(too_deep(&block, MAX_DEPTH).map(|t| t.0), Some(64));
         let dashes = format!("x:\n  {}1\n", "- ".repeat(80));

@@ -130,7 +130,8 @@ mod tests {
         assert_eq!(stable_hash(b"").len(), 32);
         assert_eq!(stable_hash(b"abc"), stable_hash(b"abc"));
         assert_ne!(stable_hash(b"abc"), stable_hash(b"abd"));
-        // a change here would orphan every stored cell: pinned
-        assert_eq!(stable_hash(b"rmures"), stable_hash(b"rmures"));
+        // pinned (an independent implementation gives the same digits): a
+        // change would orphan every stored cell
+        assert_eq!(stable_hash(b"rmures"), "2ffa9629ab780b3b26e0c9b67277f02c");
     }
 }

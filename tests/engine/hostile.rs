@@ -1,0 +1,58 @@
+//! Hostile input stays cheap: any file up to 1 MB of deep nesting is
+//! refused at once, with the line and column where the limit was passed
+//! (the YAML parser's cost grows with the square of the depth).
+
+use std::time::{Duration, Instant};
+
+const HEAD: &str = "graph: museum\nrobots: {count: 2}\nalgorithm: random_walk\n";
+
+fn refused_quickly(what: &str, text: &str) -> String {
+    let t0 = Instant::now();
+    let e = rmures::config::load_text("deep.yaml", text, ".".as_ref(), "deep", &[])
+        .err()
+        .unwrap_or_else(|| panic!("{what}: accepted"))
+        .to_string();
+    let took = t0.elapsed();
+    assert!(took < Duration::from_millis(500), "{what}: {took:?}");
+    e
+}
+
+#[test]
+fn a_megabyte_of_nesting_is_refused_in_milliseconds_with_its_location() {
+    const MB: usize = 1 << 20;
+    let brackets = format!("{HEAD}x: {}", "[".repeat(MB - 100));
+    let e = refused_quickly("brackets", &brackets);
+    assert!(
+        e.starts_with("deep.yaml:4:67: nested 65 levels deep here") && e.contains("at most 64"),
+        "{e}"
+    );
+    let maps = format!("{HEAD}x: {}1{}", "{a: ".repeat(MB / 8), "}".repeat(MB / 8));
+    assert!(refused_quickly("flow maps", &maps).starts_with("deep.yaml:4:"));
+    let mut block = format!("{HEAD}x:\n");
+    let mut i = 1;
+    while block.len() < MB - 2000 {
+        block.push_str(&format!("{}a:\n", " ".repeat(i)));
+        i += 1;
+    }
+    assert!(refused_quickly("indentation", &block).contains("nested 65 levels"));
+    let dashes = format!("{HEAD}x:\n{}1\n", "- ".repeat(MB / 2 - 100));
+    assert!(refused_quickly("dashes", &dashes).contains("nested 65 levels"));
+    // the issue's case: 200 KB of brackets took over 30 s before the cap
+    let issue = format!("{HEAD}x: {}{}", "[".repeat(100_000), "]".repeat(100_000));
+    refused_quickly("200 KB", &issue);
+}
+
+#[test]
+fn ordinary_nesting_and_deep_set_values() {
+    // a few levels more than any shipped experiment uses load fine
+    let ok = format!("{HEAD}sweep:\n  target.motion: [{{matrix: {{1: {{1: 1}}}}}}]\n");
+    let e = rmures::config::load_text("ok.yaml", &ok, ".".as_ref(), "ok", &[]);
+    assert!(!e.is_err_and(|e| e.to_string().contains("nested")));
+    let deep: Result<rmures::config::Override, String> =
+        format!("robots.start={}", "[".repeat(5000)).parse();
+    let e = deep.unwrap_err();
+    assert!(
+        e.starts_with("`robots.start=...`: at column 64 the value is nested 65 levels"),
+        "{e}"
+    );
+}
