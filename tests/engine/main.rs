@@ -16,4 +16,5 @@ mod mutations;
 mod reproduce;
 mod resume;
 mod rules;
+mod slurm_scripts;
 mod sweeps;
