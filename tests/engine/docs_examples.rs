@@ -54,3 +54,57 @@ fn every_shipped_experiment_is_valid() {
     }
     assert!(n >= 1);
 }
+
+/// The lines of a markdown file's ```sh blocks.
+fn sh_lines(md: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut inside = false;
+    for line in md.lines() {
+        let l = line.trim_start();
+        if l.starts_with("```") {
+            inside = !inside && l == "```sh";
+        } else if inside && !l.is_empty() {
+            out.push(l.to_string());
+        }
+    }
+    out
+}
+
+#[test]
+fn the_sweeps_guide_commands_run() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let md = std::fs::read_to_string(root.join("docs/sweeps.md")).unwrap();
+    let d = std::env::temp_dir().join(format!("rmures-sweeps-doc-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::write(d.join("sweep_demo.yaml"), &yaml_blocks(&md)[0]).unwrap();
+    let lines = sh_lines(&md);
+    assert!(lines.len() >= 6, "{lines:?}");
+    let mut outputs = Vec::new();
+    for line in &lines {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let program = match words[0] {
+            "rmures" => env!("CARGO_BIN_EXE_rmures"),
+            other => other,
+        };
+        let out = std::process::Command::new(program)
+            .args(&words[1..])
+            .current_dir(&d)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{line}: {}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        outputs.push(String::from_utf8(out.stdout).unwrap());
+    }
+    // what the guide says the second run prints
+    assert!(
+        outputs[1].contains("reused from an earlier run of this directory: 6 of 6 cells"),
+        "{}",
+        outputs[1]
+    );
+    assert!(d.join("runs/demo-slurm/slurm/array.sbatch").exists());
+}

@@ -25,7 +25,11 @@ fn fake_sbatch(d: &Path) {
 }
 
 fn rmures(d: &Path, args: &[&str]) -> std::process::Output {
-    let path = format!("{}:{}", d.join("bin").display(), std::env::var("PATH").unwrap_or_default());
+    let path = format!(
+        "{}:{}",
+        d.join("bin").display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
     Command::new(env!("CARGO_BIN_EXE_rmures"))
         .args(args)
         .env("PATH", path)
@@ -42,13 +46,33 @@ fn scripts_hold_the_options_and_resubmission_asks_only_for_unfinished_shards() {
     fake_sbatch(&d);
     std::fs::write(d.join("arr.yaml"), EXP).unwrap();
     let args = [
-        "slurm", "arr.yaml", "--out", "out", "--tasks", "3", "--partition", "short", "--time",
-        "01:30:00", "--cpus", "2", "--sbatch=--mem=2G", "--sbatch", "#SBATCH --qos=low",
+        "slurm",
+        "arr.yaml",
+        "--out",
+        "out",
+        "--tasks",
+        "3",
+        "--partition",
+        "short",
+        "--time",
+        "01:30:00",
+        "--cpus",
+        "2",
+        "--sbatch=--mem=2G",
+        "--sbatch",
+        "#SBATCH --qos=low",
     ];
     let out = rmures(&d, &args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("submit with: rmures slurm arr.yaml") && text.contains("--submit"), "{text}");
+    assert!(
+        text.contains("submit with: rmures slurm arr.yaml") && text.contains("--submit"),
+        "{text}"
+    );
     assert!(!d.join("calls").exists(), "submitted without --submit");
     let array = std::fs::read_to_string(d.join("out/slurm/array.sbatch")).unwrap();
     let merge = std::fs::read_to_string(d.join("out/slurm/merge.sbatch")).unwrap();
@@ -64,38 +88,79 @@ fn scripts_hold_the_options_and_resubmission_asks_only_for_unfinished_shards() {
     ] {
         assert!(array.contains(line), "{line} missing in\n{array}");
     }
-    assert!(merge.contains("#SBATCH --kill-on-invalid-dep=yes") && merge.contains(" merge "), "{merge}");
-    assert!(merge.contains("#SBATCH --partition=short") && !merge.contains("--array"), "{merge}");
+    assert!(
+        merge.contains("#SBATCH --kill-on-invalid-dep=yes") && merge.contains(" merge "),
+        "{merge}"
+    );
+    assert!(
+        merge.contains("#SBATCH --partition=short") && !merge.contains("--array"),
+        "{merge}"
+    );
     // every #SBATCH line comes before the first command
     for script in [&array, &merge] {
         let first_cmd = script.lines().position(|l| l == "set -eu").unwrap();
-        assert!(script.lines().skip(first_cmd).all(|l| !l.starts_with("#SBATCH")));
+        assert!(script
+            .lines()
+            .skip(first_cmd)
+            .all(|l| !l.starts_with("#SBATCH")));
     }
 
     let mut submit: Vec<&str> = args.to_vec();
     submit.push("--submit");
     let out = rmures(&d, &submit);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("submitted job array 101 (tasks 0-2) and merge job 102"), "{text}");
+    assert!(
+        text.contains("submitted job array 101 (tasks 0-2) and merge job 102"),
+        "{text}"
+    );
     let calls = std::fs::read_to_string(d.join("calls")).unwrap();
     let calls: Vec<&str> = calls.lines().collect();
-    assert!(calls[0].starts_with("--parsable ") && calls[0].ends_with("out/slurm/array.sbatch"), "{calls:?}");
-    assert!(calls[1].starts_with("--parsable --dependency=afterok:101 "), "{calls:?}");
+    assert!(
+        calls[0].starts_with("--parsable ") && calls[0].ends_with("out/slurm/array.sbatch"),
+        "{calls:?}"
+    );
+    assert!(
+        calls[1].starts_with("--parsable --dependency=afterok:101 "),
+        "{calls:?}"
+    );
 
     // shard 1 done (as its task would leave it): resubmitting asks for 0 and 2 only
     let exp = d.join("out/slurm/arr.yaml").display().to_string();
-    let run = rmures(&d, &["run", &exp, "--shard", "1/3", "--out", "out/shards/1", "-q"]);
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let run = rmures(
+        &d,
+        &["run", &exp, "--shard", "1/3", "--out", "out/shards/1", "-q"],
+    );
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     let out = rmures(&d, &submit);
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("(tasks 0,2)"), "{text}");
     let calls = std::fs::read_to_string(d.join("calls")).unwrap();
-    assert!(calls.lines().nth(2).unwrap().starts_with("--parsable --array=0,2 "), "{calls}");
+    assert!(
+        calls
+            .lines()
+            .nth(2)
+            .unwrap()
+            .starts_with("--parsable --array=0,2 "),
+        "{calls}"
+    );
 
     let bad = rmures(&d, &["slurm", "arr.yaml", "--out", "out", "--tasks", "9"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("only 5 cells"));
-    let bad = rmures(&d, &["slurm", "arr.yaml", "--out", "out", "--tasks", "2", "--time", "soon"]);
+    let bad = rmures(
+        &d,
+        &[
+            "slurm", "arr.yaml", "--out", "out", "--tasks", "2", "--time", "soon",
+        ],
+    );
     assert!(String::from_utf8_lossy(&bad.stderr).contains("expected HH:MM:SS"));
 }
