@@ -96,6 +96,21 @@ impl Cluster {
         }
     }
 
+    /// Waits for merge job `merge` of the sweep in `dir`, then compares its
+    /// results.json with `local`'s bytes.
+    fn merged(&self, dir: &str, merge: &str, local: &[u8]) {
+        let results = self.dir.join(dir).join("results.json");
+        self.wait(
+            &format!("merge job {merge}"),
+            Duration::from_secs(120),
+            || results.exists() && !self.queue().contains(merge),
+        );
+        assert!(
+            std::fs::read(&results).unwrap() == local,
+            "{dir}: merged results.json differs from the local run's"
+        );
+    }
+
     fn logs(&self) -> String {
         let mut s = String::new();
         for d in [
@@ -209,14 +224,7 @@ fn a_job_array_and_its_merge_match_a_local_run_and_survive_a_cancelled_task() {
     for f in ["array.sbatch", "merge.sbatch"] {
         assert!(d.join("sweep/slurm").join(f).exists(), "{f} missing");
     }
-    cluster.wait("the merge job", Duration::from_secs(120), || {
-        d.join("sweep/results.json").exists() && !cluster.queue().contains(&merge)
-    });
-    assert_eq!(
-        std::fs::read(d.join("sweep/results.json")).unwrap(),
-        local,
-        "merged results.json differs from the local run's"
-    );
+    cluster.merged("sweep", &merge, &local);
 
     // case 2: task 2 (the slow shard) cancelled after its first cell, then resubmitted
     let out = cluster.rmures(&[
@@ -263,14 +271,7 @@ fn a_job_array_and_its_merge_match_a_local_run_and_survive_a_cancelled_task() {
         "only shard 2 should be resubmitted:\n{text}"
     );
     let merge = job_id(&text, "merge job ");
-    cluster.wait("the second merge job", Duration::from_secs(120), || {
-        d.join("again/results.json").exists() && !cluster.queue().contains(&merge)
-    });
-    assert_eq!(
-        std::fs::read(d.join("again/results.json")).unwrap(),
-        local,
-        "resubmitted sweep's results.json differs from the local run's"
-    );
+    cluster.merged("again", &merge, &local);
     // the cells task 2 had finished were reused, not redone
     let after = records(&shard2);
     for k in &kept {

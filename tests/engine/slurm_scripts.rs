@@ -38,6 +38,17 @@ fn rmures(d: &Path, args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// `rmures ARGS`, which must succeed; its standard output.
+fn ok(d: &Path, args: &[&str]) -> String {
+    let out = rmures(d, args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
 const EXP: &str = "name: arr\ngraph: {nodes: [1, 2, 3], edges: [[1, 2], [2, 3]]}\nrobots: {count: 1, start: 1}\nalgorithm: {fixed_paths: {paths: [[1, 2, 3]]}}\nevaluation: {runs: 100}\nsweep:\n  seed: [1, 2, 3, 4, 5]\n";
 
 #[test]
@@ -62,13 +73,7 @@ fn scripts_hold_the_options_and_resubmission_asks_only_for_unfinished_shards() {
         "--sbatch",
         "#SBATCH --qos=low",
     ];
-    let out = rmures(&d, &args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = ok(&d, &args);
     assert!(
         text.contains("submit with: rmures slurm arr.yaml") && text.contains("--submit"),
         "{text}"
@@ -107,13 +112,7 @@ fn scripts_hold_the_options_and_resubmission_asks_only_for_unfinished_shards() {
 
     let mut submit: Vec<&str> = args.to_vec();
     submit.push("--submit");
-    let out = rmures(&d, &submit);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = ok(&d, &submit);
     assert!(
         text.contains("submitted job array 101 (tasks 0-2) and merge job 102"),
         "{text}"
@@ -131,17 +130,11 @@ fn scripts_hold_the_options_and_resubmission_asks_only_for_unfinished_shards() {
 
     // shard 1 done (as its task would leave it): resubmitting asks for 0 and 2 only
     let exp = d.join("out/slurm/arr.yaml").display().to_string();
-    let run = rmures(
+    ok(
         &d,
         &["run", &exp, "--shard", "1/3", "--out", "out/shards/1", "-q"],
     );
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    let out = rmures(&d, &submit);
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = ok(&d, &submit);
     assert!(text.contains("(tasks 0,2)"), "{text}");
     let calls = std::fs::read_to_string(d.join("calls")).unwrap();
     assert!(
