@@ -15,7 +15,7 @@ use std::time::{Duration, Instant, SystemTime};
 
 /// 12 cells: seed (3 values) x evaluation.runs (4 values, varying fastest),
 /// so cell i has the runs value i mod 4 and shard 2/4 holds the three slow cells.
-const EXP: &str = "name: slurm_sweep\ngraph: museum\nrobots: {count: 3}\nfailure: {predeployment: 0.1}\nalgorithm: random_walk\nevaluation: {runs: 1000}\nsweep:\n  seed: [1, 2, 3]\n  evaluation.runs: [1000, 2000, 60000, 3000]\n";
+const EXP: &str = "name: slurm_sweep\ngraph: museum\nrobots: {count: 3}\nfailure: {predeployment: 0.1}\nalgorithm: random_walk\nevaluation: {runs: 1000}\nsweep:\n  seed: [1, 2, 3]\n  evaluation.runs: [1000, 2000, 600000, 3000]\n";
 
 /// The cluster's directory and daemons; dropping it cancels every job,
 /// stops the daemons by PID and removes the directory.

@@ -18,8 +18,8 @@ fn scratch(name: &str) -> PathBuf {
     d
 }
 
-/// 8 cells of a few hundred milliseconds each.
-const SLOW: &str = "name: slow\ngraph: museum\nrobots: {count: 3}\nfailure: {predeployment: 0.1}\nalgorithm: random_walk\nevaluation: {runs: 20000}\nsweep:\n  seed: [1, 2, 3, 4, 5, 6, 7, 8]\n";
+/// 8 cells of a few tenths of a second each (release build).
+const SLOW: &str = "name: slow\ngraph: museum\nrobots: {count: 3}\nfailure: {predeployment: 0.1}\nalgorithm: random_walk\nevaluation: {runs: 100000}\nsweep:\n  seed: [1, 2, 3, 4, 5, 6, 7, 8]\n";
 
 fn records(dir: &Path) -> usize {
     std::fs::read_dir(dir.join("cells"))
@@ -122,7 +122,7 @@ fn signals_stop_keep_the_finished_cells_and_the_same_command_resumes() {
 #[test]
 fn another_experiment_in_the_directory_is_refused_and_force_replaces_it() {
     let d = scratch("force");
-    let small = SLOW.replace("runs: 20000", "runs: 300");
+    let small = SLOW.replace("runs: 100000", "runs: 300");
     std::fs::write(d.join("slow.yaml"), &small).unwrap();
     let run = |extra: &[&str]| {
         rmures()
@@ -152,7 +152,7 @@ fn shards_from_the_command_line_merge_to_the_bytes_of_one_run() {
     let d = scratch("shards");
     std::fs::write(
         d.join("slow.yaml"),
-        SLOW.replace("runs: 20000", "runs: 500"),
+        SLOW.replace("runs: 100000", "runs: 500"),
     )
     .unwrap();
     let ok = |args: &[&str]| {
