@@ -39,6 +39,22 @@ const EXAMPLES: &str = "Examples:
   rmures bench --what all
   rmures compare docs/results/planners/table2_planners_*";
 
+const RUN_EXAMPLES: &str = "Examples:
+  rmures run experiments/table2_planners.yaml      # Ctrl-C, then the same command resumes
+  rmures run experiments/table2.yaml --shard 1/4 --out runs/t2-shard1
+  rmures run experiments/quickstart.yaml --force   # start over: every cell runs again";
+
+const MERGE_EXAMPLES: &str = "Examples:
+  rmures run exp.yaml --shard 0/2 --out runs/a     # on one machine
+  rmures run exp.yaml --shard 1/2 --out runs/b     # on another
+  rmures merge runs/a runs/b --out runs/exp";
+
+const SLURM_EXAMPLES: &str = "Examples:
+  rmures slurm experiments/table3.yaml --out runs/table3 --tasks 16 --time 04:00:00 --submit
+  rmures slurm exp.yaml --out runs/exp --tasks 4 --partition short --cpus 4 --sbatch=--mem=8G
+  squeue -j ARRAY_ID,MERGE_ID                      # watch; logs in runs/exp/slurm/logs/
+  rmures slurm exp.yaml --out runs/exp --tasks 4 --submit   # again after failed tasks";
+
 #[derive(Subcommand)]
 enum Command {
     /// Run an experiment: evaluate every cell, print a table, write DIR/results.json.
@@ -51,11 +67,8 @@ enum Command {
     /// (Ctrl-C, SIGTERM, a kill, a full disk), the same command resumes:
     /// finished cells are reused, the rest run, and results.json is byte for
     /// byte that of an uninterrupted run. A directory holding another
-    /// experiment is refused (--force replaces it).
-    ///
-    /// Examples:
-    ///   rmures run experiments/table2_planners.yaml
-    ///   rmures run experiments/table2.yaml --shard 1/4 --out runs/t2-shard1
+    /// experiment is refused (--force replaces it). See docs/sweeps.md.
+    #[command(after_long_help = RUN_EXAMPLES)]
     Run {
         /// The experiment YAML file.
         file: PathBuf,
@@ -76,11 +89,7 @@ enum Command {
     /// of rmures, and together every cell; the output's results.json is then
     /// byte for byte that of one run of the whole sweep, and the output is a
     /// complete run directory (`rmures run` on it reuses every cell).
-    ///
-    /// Example:
-    ///   rmures run exp.yaml --shard 0/2 --out runs/a
-    ///   rmures run exp.yaml --shard 1/2 --out runs/b
-    ///   rmures merge runs/a runs/b --out runs/exp
+    #[command(after_long_help = MERGE_EXAMPLES)]
     Merge {
         /// The run directories to merge.
         #[arg(required = true)]
@@ -104,11 +113,8 @@ enum Command {
     /// With --submit, submits both with `sbatch --parsable` and prints the
     /// job ids. After failed, cancelled or timed-out tasks, the same command
     /// submits only the unfinished shards (and a new merge job); finished
-    /// cells are not redone.
-    ///
-    /// Examples:
-    ///   rmures slurm experiments/table3.yaml --out runs/table3 --tasks 16 --time 04:00:00 --submit
-    ///   rmures slurm exp.yaml --out runs/exp --tasks 4 --partition short --cpus 4 --sbatch=--mem=8G
+    /// cells are not redone. See docs/sweeps.md.
+    #[command(after_long_help = SLURM_EXAMPLES)]
     Slurm {
         /// The experiment YAML file.
         file: PathBuf,

@@ -156,6 +156,16 @@ fn help_teaches_with_examples() {
         text.contains("--set") && text.contains("--threads"),
         "{text}"
     );
+    // the sweep commands teach with examples, one per line
+    for (cmd, example) in [
+        ("run", "\n  rmures run experiments/table2.yaml --shard 1/4 --out runs/t2-shard1\n"),
+        ("merge", "\n  rmures merge runs/a runs/b --out runs/exp"),
+        ("slurm", "\n  rmures slurm experiments/table3.yaml --out runs/table3 --tasks 16 --time 04:00:00 --submit\n"),
+    ] {
+        let out = rmures().args([cmd, "--help"]).output().unwrap();
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert!(text.contains("Examples:") && text.contains(example), "{cmd}: {text}");
+    }
 }
 
 #[test]
