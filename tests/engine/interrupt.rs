@@ -91,7 +91,12 @@ fn signals_stop_keep_the_finished_cells_and_the_same_command_resumes() {
     let (code, err, _) = interrupt(&d, "-TERM", kept + 1);
     assert_eq!(code, Some(143), "{err}");
     assert!(err.contains("interrupted by SIGTERM"), "{err}");
+    // kill -9: no handler runs, and still nothing finished is lost
     let kept = records(&d.join("o"));
+    let (code, _, _) = interrupt(&d, "-KILL", kept + 1);
+    assert_eq!(code, None, "killed by a signal");
+    let kept = records(&d.join("o"));
+    assert!(kept < 8, "the sweep finished before kill -9");
 
     let out = rmures()
         .args(["run", "slow.yaml", "--out", "o", "--threads", "1"])
