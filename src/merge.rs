@@ -89,7 +89,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path, force: bool) -> anyhow::Result<Merg
     for t in &mut output.timings {
         t.reused = false;
     }
-    let files = crate::report::write_files(out, &first.experiment, config.as_bytes(), &output)?;
+    let files = crate::report::write_run_named(out, &first.experiment, config.as_bytes(), &output)?;
     Ok(Merged {
         output,
         manifest: first,

@@ -142,11 +142,11 @@ pub fn resolved_yaml(exp: &Experiment) -> String {
 
 /// Writes every output file into `dir` (created if needed).
 pub fn write_run(dir: &Path, exp: &Experiment, out: &RunOutput) -> anyhow::Result<Vec<PathBuf>> {
-    write_files(dir, &exp.name, resolved_yaml(exp).as_bytes(), out)
+    write_run_named(dir, &exp.name, resolved_yaml(exp).as_bytes(), out)
 }
 
-/// The files of a run directory (results.json, results.csv, config.yaml,
-/// timings.json, the cells' artefacts) and their names.
+/// The results files of a run directory (besides the cells' artefacts,
+/// `cellNNN-NAME`, and the cell store `cells/`).
 pub const RUN_FILES: [&str; 4] = ["results.json", "results.csv", "config.yaml", "timings.json"];
 
 /// True if `name` is a cell artefact's file name in a run directory (`cell012-weights.json`).
@@ -159,7 +159,7 @@ pub fn is_artifact_name(name: &str) -> bool {
 
 /// As [`write_run`], for an experiment called `name` whose resolved
 /// config.yaml is `config_yaml` (a merge of shards has no [`Experiment`]).
-pub fn write_files(
+pub fn write_run_named(
     dir: &Path,
     name: &str,
     config_yaml: &[u8],
@@ -182,8 +182,14 @@ pub fn write_files(
     for (cell, a) in &out.artifacts {
         files.push((format!("cell{cell:03}-{}", a.file_name), a.contents.clone()));
     }
-    // everything to temporary names first, then renamed into place
-    crate::atomic::write_all(dir, &files)
+    write_files(dir, &files)
+}
+
+/// Writes `files` (name, bytes) into the existing directory `dir`: all to
+/// temporary names first, then each renamed into place, so a failed write
+/// leaves no half-written file ([`crate::atomic::write_all`]).
+pub fn write_files(dir: &Path, files: &[(String, Vec<u8>)]) -> anyhow::Result<Vec<PathBuf>> {
+    crate::atomic::write_all(dir, files)
 }
 
 fn f3(v: Option<f64>) -> String {
