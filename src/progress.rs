@@ -1,6 +1,7 @@
 //! The terminal progress display of `rmures run`: one bar over the whole
 //! sweep (cells done, cells reused, ETA) and one for the cell in flight
-//! (its Monte Carlo episodes; a spinner while it trains or plans).
+//! (a learner's training epochs, then its Monte Carlo episodes; a spinner
+//! while a planner plans).
 //!
 //! Hidden when asked to be quiet and when standard error is not a terminal
 //! (a batch job's log gets no control characters).
@@ -70,6 +71,16 @@ impl RunObserver for Progress {
         self.cell.set_message("training or planning");
         self.cell.reset();
         self.cell.enable_steady_tick(Duration::from_millis(200));
+    }
+    fn epochs_done(&self, _cell: &Cell, done: u64, total: u64) {
+        if self.cell.length() != Some(total) {
+            self.cell.disable_steady_tick();
+            self.cell.set_style(style(
+                "  {prefix} training {bar:20} {pos}/{len} epochs, ETA {eta}",
+            ));
+            self.cell.set_length(total);
+        }
+        self.cell.set_position(done);
     }
     fn cell_started(&self, _cell: &Cell, episodes: u64) {
         self.cell.disable_steady_tick();

@@ -39,6 +39,8 @@ pub trait RunObserver: Sync {
     fn cell_reused(&self, _cell: &Cell) {}
     /// A cell begins: its policy is trained or planned.
     fn cell_preparing(&self, _cell: &Cell) {}
+    /// A learner of this cell has trained `done` of its `total` epochs.
+    fn epochs_done(&self, _cell: &Cell, _done: u64, _total: u64) {}
     /// A cell's policy is ready; `episodes` Monte Carlo runs will follow.
     fn cell_started(&self, _cell: &Cell, _episodes: u64) {}
     /// `n` more episodes are done.
@@ -359,6 +361,7 @@ pub fn run_cell(
             seed: raw.seed,
             cell_key: cell.key,
             planners: planners.clone(),
+            progress: Some(&|done, total| obs.epochs_done(cell, done, total)),
         },
     )?;
     let prepare_seconds = t0.elapsed().as_secs_f64();

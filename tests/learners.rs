@@ -156,3 +156,90 @@ fn weights_replay_gives_the_greedy_paths() {
 fn bench_paper_scale_training() {
     print!("{}", rmures::bench::training::report(30_000).unwrap());
 }
+
+/// Issue 11: the policy learners are deterministic for a seed on any thread
+/// count (results.json and every artefact), report their greedy policy's
+/// exact figures beside the sampled policy's Monte Carlo ones, and their
+/// weights replay the greedy paths; issue 13: learners report their
+/// training progress to the run's observer.
+#[test]
+fn policy_learners_are_deterministic_and_report_progress() {
+    use rmures::config::Cell;
+    use rmures::runner::{RunObserver, RunOptions};
+    use std::sync::Mutex;
+    struct Epochs(Mutex<Vec<(usize, u64, u64)>>);
+    impl RunObserver for Epochs {
+        fn epochs_done(&self, cell: &Cell, done: u64, total: u64) {
+            self.0.lock().unwrap().push((cell.index, done, total));
+        }
+    }
+    let yaml = r#"
+graph: {grid: {width: 3, height: 3}}
+robots: {count: 2}
+target: {start: uniform}
+failure: {predeployment: 0.2}
+algorithm: ce_pg
+evaluation: {runs: 300}
+sweep:
+  algorithm: [{ce_pg: {epochs: 250}}, {msac_searcher: {epochs: 150, warmup: 20, batch: 8}}]
+"#;
+    let exp = load_text("inline.yaml", yaml, ".".as_ref(), "inline", &[]).unwrap();
+    let opts = |t| RunOptions {
+        threads: Some(t),
+        ..Default::default()
+    };
+    let seen = Epochs(Mutex::new(Vec::new()));
+    let one = run(&exp, &opts(1), &seen).unwrap();
+    let two = run(&exp, &opts(2), &()).unwrap();
+    assert_eq!(
+        rmures::report::results_json(&exp, &one),
+        rmures::report::results_json(&exp, &two)
+    );
+    for (a, b) in one.artifacts.iter().zip(&two.artifacts) {
+        assert_eq!(a.1.contents, b.1.contents, "{}", a.1.file_name);
+    }
+    assert_eq!(
+        *seen.0.lock().unwrap(),
+        vec![
+            (0, 100, 250),
+            (0, 200, 250),
+            (0, 250, 250),
+            (1, 100, 150),
+            (1, 150, 150)
+        ]
+    );
+    for (cell, name) in one.cells.iter().zip(["ce_pg", "msac_searcher"]) {
+        assert_eq!(cell.algorithm, name);
+        assert!(
+            cell.exact_resiliency_score.is_some(),
+            "{name}: no exact figures"
+        );
+        assert!(cell.extras["test_policy"]
+            .as_str()
+            .unwrap()
+            .contains("Monte Carlo"));
+        let art = one
+            .artifacts
+            .iter()
+            .find(|(c, a)| *c == cell.cell && a.file_name == "weights.json")
+            .unwrap();
+        let w = LearnerWeights::from_json(std::str::from_utf8(&art.1.contents).unwrap()).unwrap();
+        assert_eq!(w.algorithm, name);
+        let paths = w.greedy_paths(&exp.cells[cell.cell].scenario).unwrap();
+        let labels: Vec<Vec<serde_json::Value>> = paths
+            .iter()
+            .map(|p| {
+                p.iter()
+                    .map(|&v| serde_json::to_value(exp.cells[0].scenario.graph.label(v)).unwrap())
+                    .collect()
+            })
+            .collect();
+        let reported = cell.extras["greedy_paths"].as_array().unwrap();
+        for (got, want) in labels.iter().zip(reported) {
+            assert_eq!(
+                &got[..want.as_array().unwrap().len()],
+                want.as_array().unwrap().as_slice()
+            );
+        }
+    }
+}

@@ -9,15 +9,42 @@ use crate::policy::Policy;
 pub use super::planners::memo::SharedPlanners;
 
 /// What an algorithm gets besides the scenario.
-#[derive(Debug, Clone, Default)]
-pub struct PrepareContext {
+#[derive(Clone, Default)]
+pub struct PrepareContext<'a> {
     /// The experiment's master seed.
     pub seed: u64,
     /// The cell's key (see [`crate::rng`]).
     pub cell_key: u64,
     /// Planners shared by the cells of this run ([`SharedPlanners`]).
     pub planners: SharedPlanners,
+    /// Hears a learner's training progress, `(epochs done, epochs)`.
+    pub progress: Option<&'a (dyn Fn(u64, u64) + Sync)>,
 }
+
+impl std::fmt::Debug for PrepareContext<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PrepareContext")
+            .field("seed", &self.seed)
+            .field("cell_key", &self.cell_key)
+            .field("planners", &self.planners)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Tells a progress listener, if any, that `done` of `total` epochs are
+/// done; only every [`PROGRESS_EVERY`] epochs and at the end, so the
+/// listener costs nothing measurable.
+#[inline]
+pub fn report_epochs(progress: Option<&(dyn Fn(u64, u64) + Sync)>, done: u64, total: u64) {
+    if let Some(f) = progress {
+        if done % PROGRESS_EVERY == 0 || done == total {
+            f(done, total);
+        }
+    }
+}
+
+/// How often (in epochs) learners report their training progress.
+pub const PROGRESS_EVERY: u64 = 100;
 
 /// A file an algorithm wants written beside results.json (learning curves, weights).
 #[derive(Debug, Clone)]

@@ -35,6 +35,7 @@ use super::episode::{Actor, EpisodeCollector, Rewards, Trajectory};
 use super::softmax_policy::{draw, SoftmaxPolicy};
 use super::training::{json_f64, TrainingLog};
 use super::weights::LearnerWeights;
+use crate::algo::algorithm::report_epochs;
 use crate::algo::{Algorithm, Artifact, ParamProblems, PrepareContext, Prepared};
 use crate::graph::{Graph, NodeId};
 use crate::model::{FailureModel, Scenario};
@@ -260,6 +261,7 @@ pub struct PgTrainer<'a> {
     collector: EpisodeCollector,
     seed: u64,
     cell_key: u64,
+    progress: Option<&'a (dyn Fn(u64, u64) + Sync)>,
     /// The last episode's per-robot records.
     pub recs: Vec<PgRecord>,
     grad: Vec<f64>,
@@ -271,7 +273,7 @@ pub struct PgTrainer<'a> {
 
 impl<'a> PgTrainer<'a> {
     /// Networks initialised from `Purpose::Setup` stream `i` (robot `i`).
-    pub fn new(s: &'a Scenario, p: &'a CePgParams, ctx: &PrepareContext) -> Self {
+    pub fn new(s: &'a Scenario, p: &'a CePgParams, ctx: &PrepareContext<'a>) -> Self {
         let encoder = HistoryEncoder {
             n: s.num_nodes(),
             beta: p.beta,
@@ -303,6 +305,7 @@ impl<'a> PgTrainer<'a> {
             opts,
             seed,
             cell_key: ctx.cell_key,
+            progress: ctx.progress,
             recs: vec![PgRecord::default(); nr],
             grad: vec![0.0; np],
             go: Vec::new(),
@@ -327,6 +330,7 @@ impl<'a> PgTrainer<'a> {
             let ret = self.traj().ret();
             self.update();
             log.push(ret, entropy, self.traj().robot_steps());
+            report_epochs(self.progress, epoch + 1, self.p.epochs);
         }
         log
     }

@@ -29,6 +29,7 @@ use super::replay::Replay;
 use super::softmax_policy::{draw, SoftmaxPolicy};
 use super::training::{json_f64, TrainingLog};
 use super::weights::LearnerWeights;
+use crate::algo::algorithm::report_epochs;
 use crate::algo::{Algorithm, Artifact, ParamProblems, PrepareContext, Prepared};
 use crate::graph::{Graph, NodeId};
 use crate::model::{FailureModel, Scenario};
@@ -268,6 +269,7 @@ pub struct SacTrainer<'a> {
     replay: Replay<(Arc<Trajectory>, usize)>,
     seed: u64,
     cell_key: u64,
+    progress: Option<&'a (dyn Fn(u64, u64) + Sync)>,
     z: Vec<f64>,
     scores: Vec<f64>,
     probs: Vec<f64>,
@@ -277,7 +279,7 @@ pub struct SacTrainer<'a> {
 impl<'a> SacTrainer<'a> {
     /// Actors from `Purpose::Setup` stream `i`, critics from stream `N + i`
     /// (robot `i`); targets start as copies of the critics.
-    pub fn new(s: &'a Scenario, p: &'a MsacParams, ctx: &PrepareContext) -> Self {
+    pub fn new(s: &'a Scenario, p: &'a MsacParams, ctx: &PrepareContext<'a>) -> Self {
         let encoder = HistoryEncoder {
             n: s.num_nodes(),
             beta: p.beta,
@@ -309,6 +311,7 @@ impl<'a> SacTrainer<'a> {
             replay: Replay::new(p.replay_capacity),
             seed,
             cell_key: ctx.cell_key,
+            progress: ctx.progress,
             z: Vec::new(),
             scores: Vec::new(),
             probs: Vec::new(),
@@ -336,6 +339,7 @@ impl<'a> SacTrainer<'a> {
                 msq = self.update(&batch);
             }
             log.push(traj.ret(), msq, traj.robot_steps());
+            report_epochs(self.progress, epoch + 1, self.p.epochs);
         }
         log
     }

@@ -35,6 +35,7 @@ use super::encoder::HistoryEncoder;
 use super::episode::{Actor, EpisodeCollector, Rewards, Trajectory};
 use super::training::{json_f64, TrainingLog};
 use super::weights::LearnerWeights;
+use crate::algo::algorithm::report_epochs;
 use crate::algo::{Algorithm, Artifact, ParamProblems, PrepareContext, Prepared};
 use crate::graph::{Graph, NodeId};
 use crate::model::{FailureModel, Scenario};
@@ -337,6 +338,7 @@ pub struct Trainer<'a> {
     collector: EpisodeCollector,
     seed: u64,
     cell_key: u64,
+    progress: Option<&'a (dyn Fn(u64, u64) + Sync)>,
     /// The last episode's values (kept for tests).
     pub rec: EpisodeRecord,
     grad: Vec<f64>,
@@ -356,7 +358,7 @@ impl<'a> Trainer<'a> {
         p: &'a LearnerParams,
         mixer: TeamMixer,
         train_failures: bool,
-        ctx: &PrepareContext,
+        ctx: &PrepareContext<'a>,
     ) -> Self {
         let encoder = HistoryEncoder {
             n: s.num_nodes(),
@@ -390,6 +392,7 @@ impl<'a> Trainer<'a> {
             opts,
             seed,
             cell_key: ctx.cell_key,
+            progress: ctx.progress,
             rec: EpisodeRecord::default(),
             grad: vec![0.0; np],
             go: Vec::new(),
@@ -416,6 +419,7 @@ impl<'a> Trainer<'a> {
             let ret = self.traj().ret();
             let msq = self.update();
             log.push(ret, msq, self.traj().robot_steps());
+            report_epochs(self.progress, epoch + 1, self.p.epochs);
         }
         log
     }
