@@ -32,15 +32,13 @@
 
 use super::encoder::HistoryEncoder;
 use super::episode::{Actor, EpisodeCollector, Rewards, Trajectory};
-use super::softmax_policy::{draw, SoftmaxPolicy};
-use super::training::{json_f64, TrainingLog};
-use super::weights::LearnerWeights;
+use super::softmax_policy::{draw, TrainedPolicies};
+use super::training::TrainingLog;
 use crate::algo::algorithm::report_epochs;
-use crate::algo::{Algorithm, Artifact, ParamProblems, PrepareContext, Prepared};
+use crate::algo::{Algorithm, ParamProblems, PrepareContext, Prepared};
 use crate::graph::{Graph, NodeId};
 use crate::model::{FailureModel, Scenario};
 use crate::nn::{clip_grad_norm, softmax, Mlp, Optimizer, OptimizerKind};
-use crate::policy::{pad_paths, paths_to_json, Policy};
 use crate::rng::{stream, Purpose};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -142,40 +140,18 @@ impl Algorithm for CePg {
         let p = &self.0;
         let mut tr = PgTrainer::new(s, p, ctx);
         let log = tr.train();
-        let greedy = tr
-            .encoder
-            .greedy_paths(&tr.nets, &s.graph, &s.starts, s.t_max);
-        let mut extras = serde_json::Map::new();
-        extras.insert("greedy_paths".into(), paths_to_json(s, &greedy));
-        extras.insert("epochs".into(), p.epochs.into());
-        let tail = log.tail_means();
-        extras.insert("final_mean_entropy".into(), json_f64(tail.metric));
-        extras.insert("final_return".into(), json_f64(tail.ret));
-        extras.insert("train_failures".into(), p.train_failures.into());
-        extras.insert(
-            "test_policy".into(),
-            "sampled softmax policy (Monte Carlo); exact_* figures: the greedy policy".into(),
-        );
-        let mut artifacts = vec![Artifact {
-            file_name: "learning_curve.csv".into(),
-            contents: log.curve_csv(p.curve_every).into_bytes(),
-        }];
-        if p.save_weights {
-            let w = LearnerWeights::new(self.name(), s, tr.encoder, 1.0, &tr.nets);
-            artifacts.push(Artifact {
-                file_name: "weights.json".into(),
-                contents: serde_json::to_vec(&w)?,
-            });
+        TrainedPolicies {
+            name: self.name(),
+            encoder: tr.encoder,
+            nets: tr.nets,
+            log,
+            epochs: p.epochs,
+            train_failures: p.train_failures,
+            curve_every: p.curve_every,
+            save_weights: p.save_weights,
+            test_policy: "sampled softmax policy (Monte Carlo); exact_* figures: the greedy policy",
         }
-        let mut stand_in = greedy;
-        pad_paths(&mut stand_in, s.t_max);
-        let sampled = SoftmaxPolicy::new(tr.nets, tr.encoder, s);
-        Ok(Prepared {
-            policy: Policy::Controller(Box::new(sampled)),
-            extras,
-            artifacts,
-            exact_stand_in: Some(stand_in),
-        })
+        .prepared(s)
     }
 }
 
@@ -515,47 +491,11 @@ impl<'a> PgTrainer<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::graph::Graph;
-    use crate::label::Label;
-    use crate::model::{CaptureRule, ExecFailures, FailedRobots, Motion, TargetModel};
+    use crate::algo::learners::test_util::{self, dense_input};
     use crate::nn::mlp::tests::{clear_kinks, derivative, fd_agrees, fd_step, rel_err};
-    use crate::rng::{below, unit_f64};
+    use crate::rng::unit_f64;
     use proptest::prelude::*;
     use rand_core::SeedableRng;
-    use std::sync::Arc;
-
-    /// A random connected graph on `n` nodes: a random tree plus a chord or two.
-    fn random_graph(n: usize, rng: &mut ChaCha8Rng) -> Graph {
-        let labels: Vec<Label> = (0..n).map(|i| Label::int(i as i64 + 1)).collect();
-        let mut edges: Vec<(Label, Label)> = (1..n)
-            .map(|v| (labels[below(rng, v)].clone(), labels[v].clone()))
-            .collect();
-        if n > 3 {
-            let e = (labels[0].clone(), labels[n - 1].clone());
-            if !edges.contains(&e) {
-                edges.push(e);
-            }
-        }
-        Graph::new("random", labels, &edges, None).unwrap()
-    }
-
-    /// Dense input `[s_k ; onehot(dest)]` of robot `r`'s transition `k`.
-    fn dense_input(
-        t: &Trajectory,
-        r: usize,
-        k: usize,
-        dest: NodeId,
-        n: usize,
-        beta: f64,
-    ) -> Vec<f64> {
-        let mut x = vec![0.0; 2 * n];
-        for &p in &t.pos[r][..=k] {
-            x[..n].iter_mut().for_each(|v| *v *= beta);
-            x[p] += 1.0;
-        }
-        x[n + dest] = 1.0;
-        x
-    }
 
     /// Every input robot `r`'s network scores in the recorded episode.
     fn inputs(tr: &PgTrainer<'_>, r: usize, n: usize) -> Vec<Vec<f64>> {
@@ -604,19 +544,7 @@ mod tests {
         seed: u64,
     ) -> Result<(), TestCaseError> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let g = Arc::new(random_graph(n, &mut rng));
-        let s = Scenario {
-            graph: g,
-            starts: vec![0; robots],
-            target: TargetModel::new(vec![1.0 / n as f64; n], Motion::RandomWalk, 1),
-            failure: FailureModel {
-                predeployment: vec![0.2; robots],
-                in_execution: ExecFailures::PerStep(vec![0.1; robots]),
-                failed_robots: FailedRobots::Withdraw,
-            },
-            capture: CaptureRule::Node,
-            t_max: 2 * n as u32,
-        };
+        let s = test_util::random_scenario(n, robots, 0.1, &mut rng);
         let p = CePgParams {
             hidden,
             beta,

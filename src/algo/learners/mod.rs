@@ -22,6 +22,8 @@ pub mod episode;
 pub mod msac_searcher;
 pub mod replay;
 pub mod softmax_policy;
+#[cfg(test)]
+pub(crate) mod test_util;
 pub mod training;
 pub mod vdn;
 pub mod weights;

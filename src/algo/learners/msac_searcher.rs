@@ -26,15 +26,13 @@
 use super::encoder::HistoryEncoder;
 use super::episode::{Actor, EpisodeCollector, Rewards, Trajectory};
 use super::replay::Replay;
-use super::softmax_policy::{draw, SoftmaxPolicy};
-use super::training::{json_f64, TrainingLog};
-use super::weights::LearnerWeights;
+use super::softmax_policy::{draw, TrainedPolicies};
+use super::training::TrainingLog;
 use crate::algo::algorithm::report_epochs;
-use crate::algo::{Algorithm, Artifact, ParamProblems, PrepareContext, Prepared};
+use crate::algo::{Algorithm, ParamProblems, PrepareContext, Prepared};
 use crate::graph::{Graph, NodeId};
 use crate::model::{FailureModel, Scenario};
 use crate::nn::{clip_grad_norm, softmax, Mlp, Optimizer, OptimizerKind};
-use crate::policy::{pad_paths, paths_to_json, Policy};
 use crate::rng::{stream, Purpose};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -142,39 +140,18 @@ impl Algorithm for MsacSearcher {
         let p = &self.0;
         let mut tr = SacTrainer::new(s, p, ctx);
         let log = tr.train();
-        let greedy = tr
-            .encoder
-            .greedy_paths(&tr.actors, &s.graph, &s.starts, s.t_max);
-        let mut extras = serde_json::Map::new();
-        extras.insert("greedy_paths".into(), paths_to_json(s, &greedy));
-        extras.insert("epochs".into(), p.epochs.into());
-        let tail = log.tail_means();
-        extras.insert("final_mean_squared_td_error".into(), json_f64(tail.metric));
-        extras.insert("final_return".into(), json_f64(tail.ret));
-        extras.insert("train_failures".into(), p.train_failures.into());
-        extras.insert(
-            "test_policy".into(),
-            "sampled actors (Monte Carlo); exact_* figures: the greedy actors".into(),
-        );
-        let mut artifacts = vec![Artifact {
-            file_name: "learning_curve.csv".into(),
-            contents: log.curve_csv(p.curve_every).into_bytes(),
-        }];
-        if p.save_weights {
-            let w = LearnerWeights::new(self.name(), s, tr.encoder, 1.0, &tr.actors);
-            artifacts.push(Artifact {
-                file_name: "weights.json".into(),
-                contents: serde_json::to_vec(&w)?,
-            });
+        TrainedPolicies {
+            name: self.name(),
+            encoder: tr.encoder,
+            nets: tr.actors,
+            log,
+            epochs: p.epochs,
+            train_failures: p.train_failures,
+            curve_every: p.curve_every,
+            save_weights: p.save_weights,
+            test_policy: "sampled actors (Monte Carlo); exact_* figures: the greedy actors",
         }
-        let mut stand_in = greedy;
-        pad_paths(&mut stand_in, s.t_max);
-        Ok(Prepared {
-            policy: Policy::Controller(Box::new(SoftmaxPolicy::new(tr.actors, tr.encoder, s))),
-            extras,
-            artifacts,
-            exact_stand_in: Some(stand_in),
-        })
+        .prepared(s)
     }
 }
 
@@ -569,8 +546,7 @@ impl<'a> SacTrainer<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::label::Label;
-    use crate::model::{CaptureRule, ExecFailures, FailedRobots, Motion, TargetModel};
+    use crate::algo::learners::test_util;
     use crate::nn::mlp::tests::{derivative, fd_agrees};
     use crate::rng::unit_f64;
     use proptest::prelude::*;
@@ -615,26 +591,6 @@ mod tests {
         }
     }
 
-    fn scenario(n: usize, robots: usize, rng: &mut ChaCha8Rng) -> Scenario {
-        let labels: Vec<Label> = (0..n).map(|i| Label::int(i as i64 + 1)).collect();
-        let edges: Vec<(Label, Label)> = (1..n)
-            .map(|v| (labels[crate::rng::below(rng, v)].clone(), labels[v].clone()))
-            .collect();
-        let g = Arc::new(Graph::new("random", labels, &edges, None).unwrap());
-        Scenario {
-            graph: g,
-            starts: vec![0; robots],
-            target: TargetModel::new(vec![1.0 / n as f64; n], Motion::RandomWalk, 1),
-            failure: FailureModel {
-                predeployment: vec![0.2; robots],
-                in_execution: ExecFailures::PerStep(vec![0.1; robots]),
-                failed_robots: FailedRobots::Withdraw,
-            },
-            capture: CaptureRule::Node,
-            t_max: 2 * n as u32,
-        }
-    }
-
     fn check(
         n: usize,
         robots: usize,
@@ -643,7 +599,7 @@ mod tests {
         seed: u64,
     ) -> Result<(), TestCaseError> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let s = scenario(n, robots, &mut rng);
+        let s = test_util::random_scenario(n, robots, 0.1, &mut rng);
         let p = MsacParams {
             hidden,
             temperature: temp,

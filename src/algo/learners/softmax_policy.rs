@@ -2,13 +2,17 @@
 //! time (CE-PG and mSAC-Searcher's actors): a controller whose robots each
 //! draw their move from `softmax_a f_i([s ; onehot(a)])` on their own
 //! history, one uniform number per robot per step from the episode's policy
-//! stream, so Monte Carlo runs are deterministic for a given seed.
+//! stream, so Monte Carlo runs are deterministic for a given seed; and what
+//! such a learner hands the runner ([`TrainedPolicies::prepared`]).
 
 use super::encoder::HistoryEncoder;
+use super::training::{json_f64, TrainingLog};
+use super::weights::LearnerWeights;
+use crate::algo::{Artifact, Prepared};
 use crate::graph::{Graph, NodeId};
 use crate::model::Scenario;
 use crate::nn::{softmax, Mlp};
-use crate::policy::{Controller, ControllerFactory};
+use crate::policy::{pad_paths, paths_to_json, Controller, ControllerFactory, Policy};
 use crate::rng::unit_f64;
 use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
@@ -88,5 +92,71 @@ impl Controller for SoftmaxController<'_> {
             let k = draw(&self.probs, &mut self.rng);
             next[i] = pol.graph.closed_neighbourhood(positions[i])[k] as NodeId;
         }
+    }
+}
+
+/// A policy learner's trained networks and training figures.
+pub struct TrainedPolicies {
+    /// The learner's name (for the weights artefact).
+    pub name: &'static str,
+    /// The encoding the networks read.
+    pub encoder: HistoryEncoder,
+    /// One policy network (scores) per robot.
+    pub nets: Vec<Mlp>,
+    /// The training log.
+    pub log: TrainingLog,
+    /// Epochs trained.
+    pub epochs: u64,
+    /// Whether failures were sampled in training.
+    pub train_failures: bool,
+    /// Learning-curve block size.
+    pub curve_every: u64,
+    /// Whether to write `weights.json`.
+    pub save_weights: bool,
+    /// What results.json's `test_policy` says Monte Carlo sampled.
+    pub test_policy: &'static str,
+}
+
+impl TrainedPolicies {
+    /// The sampled policies for Monte Carlo, the greedy policies' fixed
+    /// paths for the exact figures, results.json's training figures
+    /// (`greedy_paths`, `epochs`, `final_<metric>`, `final_return`,
+    /// `train_failures`, `test_policy`) and the artefacts (learning curve,
+    /// weights).
+    pub fn prepared(self, s: &Scenario) -> anyhow::Result<Prepared> {
+        let greedy = self
+            .encoder
+            .greedy_paths(&self.nets, &s.graph, &s.starts, s.t_max);
+        let mut extras = serde_json::Map::new();
+        extras.insert("greedy_paths".into(), paths_to_json(s, &greedy));
+        extras.insert("epochs".into(), self.epochs.into());
+        let tail = self.log.tail_means();
+        extras.insert(
+            format!("final_{}", self.log.metric_name),
+            json_f64(tail.metric),
+        );
+        extras.insert("final_return".into(), json_f64(tail.ret));
+        extras.insert("train_failures".into(), self.train_failures.into());
+        extras.insert("test_policy".into(), self.test_policy.into());
+        let mut artifacts = vec![Artifact {
+            file_name: "learning_curve.csv".into(),
+            contents: self.log.curve_csv(self.curve_every).into_bytes(),
+        }];
+        if self.save_weights {
+            let w = LearnerWeights::new(self.name, s, self.encoder, 1.0, &self.nets);
+            artifacts.push(Artifact {
+                file_name: "weights.json".into(),
+                contents: serde_json::to_vec(&w)?,
+            });
+        }
+        let mut stand_in = greedy;
+        pad_paths(&mut stand_in, s.t_max);
+        let sampled = SoftmaxPolicy::new(self.nets, self.encoder, s);
+        Ok(Prepared {
+            policy: Policy::Controller(Box::new(sampled)),
+            extras,
+            artifacts,
+            exact_stand_in: Some(stand_in),
+        })
     }
 }

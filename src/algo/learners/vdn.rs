@@ -585,46 +585,15 @@ impl<'a> Trainer<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::graph::Graph;
-    use crate::label::Label;
-    use crate::model::{CaptureRule, ExecFailures, FailedRobots, Motion, TargetModel};
+    use crate::algo::learners::test_util;
     use crate::nn::mlp::tests::{clear_kinks, derivative, fd_agrees, fd_step, rel_err};
     use crate::rng::unit_f64;
     use proptest::prelude::*;
     use rand_core::SeedableRng;
-    use std::sync::Arc;
-
-    /// A random connected graph on `n` nodes: a random tree plus a few chords.
-    fn random_graph(n: usize, rng: &mut ChaCha8Rng) -> Graph {
-        let labels: Vec<Label> = (0..n).map(|i| Label::int(i as i64 + 1)).collect();
-        let mut edges = Vec::new();
-        for v in 1..n {
-            let u = below(rng, v);
-            edges.push((labels[u].clone(), labels[v].clone()));
-        }
-        for _ in 0..n / 2 {
-            let (a, b) = (below(rng, n), below(rng, n));
-            let e = (labels[a.min(b)].clone(), labels[a.max(b)].clone());
-            if a != b
-                && !edges
-                    .iter()
-                    .any(|x| *x == e || (x.1.clone(), x.0.clone()) == e)
-            {
-                edges.push(e);
-            }
-        }
-        Graph::new("random", labels, &edges, None).unwrap()
-    }
 
     /// Dense input `[s_k ; onehot(dest)]` of robot `r`'s transition `k`.
     fn dense_input(traj: &Trajectory, r: usize, k: usize, n: usize, beta: f64) -> Vec<f64> {
-        let mut x = vec![0.0; 2 * n];
-        for &p in &traj.pos[r][..=k] {
-            x[..n].iter_mut().for_each(|v| *v *= beta);
-            x[p] += 1.0;
-        }
-        x[n + traj.dest(r, k)] = 1.0;
-        x
+        test_util::dense_input(traj, r, k, traj.dest(r, k), n, beta)
     }
 
     /// The per-episode TD loss from scratch: dense forward passes on the
@@ -669,19 +638,7 @@ mod tests {
         seed: u64,
     ) -> Result<(), TestCaseError> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let g = Arc::new(random_graph(n, &mut rng));
-        let s = Scenario {
-            graph: g,
-            starts: vec![0; robots],
-            target: TargetModel::new(vec![1.0 / n as f64; n], Motion::RandomWalk, 1),
-            failure: FailureModel {
-                predeployment: vec![0.2; robots],
-                in_execution: ExecFailures::PerStep(vec![0.15; robots]),
-                failed_robots: FailedRobots::Withdraw,
-            },
-            capture: CaptureRule::Node,
-            t_max: 2 * n as u32,
-        };
+        let s = test_util::random_scenario(n, robots, 0.15, &mut rng);
         let p = LearnerParams {
             hidden,
             beta,
