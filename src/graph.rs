@@ -53,6 +53,16 @@ pub enum GraphError {
     /// A generator was given zero or absurd sizes.
     #[error("{0}")]
     BadGenerator(String),
+    /// The all-pairs hop-distance table would cost more than [`MAX_DISTANCE_WORK`].
+    #[error("a graph of {nodes} nodes and {edges} edges is too large: its all-pairs hop distances take nodes x (nodes + 2 edges) = {work:.2e} steps, more than the engine's {MAX_DISTANCE_WORK:.0e} (and {nodes}^2 table entries); use a smaller or sparser graph")]
+    TooLarge {
+        /// Nodes.
+        nodes: usize,
+        /// Edges.
+        edges: usize,
+        /// `nodes * (nodes + 2 edges)`.
+        work: f64,
+    },
     /// A CSV edge list could not be read.
     #[error("line {line}: {message}")]
     Csv {
@@ -65,6 +75,12 @@ pub enum GraphError {
 
 /// The largest graph the engine accepts (hop distances are stored as `u16`).
 pub const MAX_NODES: usize = 20_000;
+
+/// The most work the all-pairs hop-distance table may take, in BFS steps
+/// (`nodes * (nodes + 2 edges)`): about a tenth of a second, so that any
+/// experiment file is accepted or refused quickly (a 50 x 50 grid needs
+/// 3e7, a 1 MB file of 4,000 nodes and 85,000 edges would need 7e8).
+pub const MAX_DISTANCE_WORK: f64 = 1e8;
 
 /// An undirected, connected, unit-cost graph with labelled nodes.
 #[derive(Debug, Clone)]
@@ -137,6 +153,14 @@ impl Graph {
             None => None,
             Some(l) => Some(*index.get(&l).ok_or(GraphError::UnknownDepot(l))?),
         };
+        let work = n as f64 * (n as f64 + 2.0 * pairs.len() as f64);
+        if work > MAX_DISTANCE_WORK {
+            return Err(GraphError::TooLarge {
+                nodes: n,
+                edges: pairs.len(),
+                work,
+            });
+        }
         let components = petgraph::algo::connected_components(&petgraph);
         let mut g = Graph {
             name: name.into(),
@@ -183,19 +207,27 @@ impl Graph {
         }
     }
 
-    /// All-pairs hop distances by one petgraph BFS per node (`u16::MAX` = unreachable).
+    /// All-pairs hop distances by one BFS per node over the neighbourhood
+    /// lists (`u16::MAX` = unreachable).
     fn build_distances(&mut self) {
         let n = self.labels.len();
         self.dist = vec![u16::MAX; n * n];
+        let mut queue: Vec<u32> = Vec::with_capacity(n);
         for s in 0..n {
             let row = &mut self.dist[s * n..(s + 1) * n];
             row[s] = 0;
-            let mut bfs = petgraph::visit::Bfs::new(&self.petgraph, NodeIndex::new(s));
-            while let Some(u) = bfs.next(&self.petgraph) {
-                let du = row[u.index()];
-                for w in self.petgraph.neighbors(u) {
-                    if row[w.index()] == u16::MAX {
-                        row[w.index()] = du + 1;
+            queue.clear();
+            queue.push(s as u32);
+            let mut head = 0;
+            while head < queue.len() {
+                let u = queue[head] as usize;
+                head += 1;
+                let du = row[u];
+                let (a, b) = (self.offsets[u] as usize, self.offsets[u + 1] as usize);
+                for &w in &self.closed[a..b] {
+                    if row[w as usize] == u16::MAX {
+                        row[w as usize] = du + 1;
+                        queue.push(w);
                     }
                 }
             }

@@ -56,3 +56,40 @@ fn ordinary_nesting_and_deep_set_values() {
         "{e}"
     );
 }
+
+/// A megabyte of inline graph (thousands of nodes, tens of thousands of
+/// edges) is refused at once with what is too large, instead of building an
+/// all-pairs distance table for seconds; a large sparse grid still loads.
+#[test]
+fn a_megabyte_of_graph_is_refused_quickly() {
+    let n = 4096;
+    let mut edges: Vec<String> = (1..n).map(|v| format!("[{},{v}]", v / 2)).collect();
+    // chords from a fixed LCG, unique and never tree edges
+    let mut seen = std::collections::HashSet::new();
+    let mut x: u64 = 12345;
+    while seen.len() < 80_000 {
+        x = x
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let (a, b) = ((x >> 33) as usize % n, (x >> 13) as usize % n);
+        let (a, b) = (a.min(b), a.max(b));
+        if b > a + 1 && b / 2 != a && seen.insert((a, b)) {
+            edges.push(format!("[{a},{b}]"));
+        }
+    }
+    let nodes: Vec<String> = (0..n).map(|v| v.to_string()).collect();
+    let text = format!(
+        "graph:\n  nodes: [{}]\n  edges: [{}]\nrobots: {{count: 1, start: 0}}\nalgorithm: random_walk\n",
+        nodes.join(","),
+        edges.join(",")
+    );
+    assert!(text.len() > 500_000, "{} bytes", text.len());
+    let msg = refused_quickly("a big inline graph", &text);
+    assert!(
+        msg.contains("too large") && msg.contains("all-pairs"),
+        "{msg}"
+    );
+    let grid =
+        "graph: {grid: {width: 60, height: 60}}\nrobots: {count: 1}\nalgorithm: random_walk\n";
+    rmures::config::load_text("grid.yaml", grid, ".".as_ref(), "grid", &[]).unwrap();
+}
