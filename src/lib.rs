@@ -11,6 +11,8 @@
 //! - [`model`]: the compiled world of one cell ([`model::Scenario`]);
 //! - [`sim`] and [`montecarlo`]: episodes and their parallel evaluation;
 //! - [`exact`]: exact evaluation of fixed paths;
+//! - [`env`]: the simulator's episode one step at a time, for environments
+//!   (the Python package's PettingZoo and vectorised ones);
 //! - [`policy`]: what the engine runs (fixed paths or a controller);
 //! - [`algo`]: the [`algo::Algorithm`] trait, the registry and the searchers;
 //! - [`nn`]: small MLPs with hand-written backprop, mixers, optimizers;
@@ -39,6 +41,7 @@
 pub mod algo;
 pub mod bench;
 pub mod config;
+pub mod env;
 pub mod exact;
 pub mod graph;
 pub mod label;
