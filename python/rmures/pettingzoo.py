@@ -217,6 +217,16 @@ class RmuresParallelEnv(ParallelEnv[AgentID, np.ndarray, int]):
             return None
         return text
 
+    @property
+    def t(self) -> int:
+        """Steps taken in the current episode (0 before the first reset)."""
+        return self._core.status()[1] if self._started else 0
+
+    @property
+    def episode(self) -> int | None:
+        """The current episode's index in its seed's streams (None before the first reset)."""
+        return self._core.status()[0] if self._started else None
+
     def outcome(self) -> tuple[int, int] | None:
         """``(capture_time, targets caught)`` once the episode has ended, else None."""
         return self._core.outcome() if self._started else None

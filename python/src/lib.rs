@@ -225,6 +225,13 @@ fn exact_paths<'py>(
     })
 }
 
+/// Panics inside [`guard`], so the tests can check that a panic arrives as
+/// `InternalError` (and nothing else ever panics on purpose).
+#[pyfunction]
+fn _panic_for_tests() -> PyResult<()> {
+    guard(|| panic!("a deliberate panic for the tests"))
+}
+
 /// A graph by built-in name (`museum`, `office`, ...) or path (.yaml or .csv).
 #[pyfunction]
 fn load_graph(py: Python<'_>, name: &str) -> PyResult<PyGraph> {
@@ -996,6 +1003,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(exact_paths, m)?)?;
     m.add_function(wrap_pyfunction!(load_graph, m)?)?;
+    m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     m.add_class::<PyExperiment>()?;
     m.add_class::<PyGraph>()?;
     m.add_class::<PyVectorEnv>()?;
