@@ -25,6 +25,10 @@
 //! - [`Batch`]: many episodes at once with automatic reset, for training
 //!   loops that need millions of steps (slot `i` runs episodes `i`, `i + E`,
 //!   `i + 2E`, ... of `E` slots, so its episodes are the simulator's).
+//!
+//! The module sits beside the runner: it uses the engine's types and the
+//! learners' [`Rewards`], and nothing in the engine imports it. The Python
+//! package (python/, docs/python.md) runs its environments on it.
 
 use crate::algo::learners::episode::Rewards;
 use crate::graph::{Graph, NodeId};

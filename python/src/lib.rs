@@ -19,8 +19,8 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMet
 use pyo3::exceptions::{PyIndexError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyInt, PyList, PyString, PyTuple};
-use rmures::algo::{AlgorithmSpec, FixedPathsAlgorithm, FixedPathsParams};
 use rmures::algo::learners::episode::Rewards;
+use rmures::algo::{AlgorithmSpec, FixedPathsAlgorithm, FixedPathsParams};
 use rmures::config::{self, Experiment, Override};
 use rmures::env::{Batch, BatchStep, BatchView, End, Episode, History, StepError, Stepper};
 use rmures::exact::{self, ExactLimits};
@@ -705,7 +705,11 @@ impl PyVectorEnv {
     /// Every slot back to episode `i` (streams of `seed` if given); returns
     /// (positions, masks, alive, t, episode).
     #[pyo3(signature = (seed=None))]
-    fn reset<'py>(&mut self, py: Python<'py>, seed: Option<u64>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: Option<u64>,
+    ) -> PyResult<Vec<Bound<'py, PyAny>>> {
         guard(|| {
             if let Some(s) = seed {
                 self.seed = s;
@@ -903,7 +907,11 @@ impl PyParallel {
     /// returns (observations, masks, alive) and runs out an episode in which
     /// no robot functions at once.
     #[pyo3(signature = (seed=None))]
-    fn reset<'py>(&mut self, py: Python<'py>, seed: Option<u64>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: Option<u64>,
+    ) -> PyResult<Vec<Bound<'py, PyAny>>> {
         guard(|| {
             if let Some(s) = seed {
                 self.seed = s;
@@ -930,7 +938,11 @@ impl PyParallel {
     /// ignored); returns (observations, masks, alive, reward, failed, end)
     /// with `failed` the robots that failed in this step and `end` None,
     /// "captured", "horizon" or "team_lost".
-    fn step<'py>(&mut self, py: Python<'py>, actions: Vec<i64>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: Vec<i64>,
+    ) -> PyResult<Vec<Bound<'py, PyAny>>> {
         guard(|| {
             let e = self
                 .episode
