@@ -88,6 +88,19 @@ impl ActionTable {
     pub fn mask(&self, v: NodeId) -> &[u8] {
         &self.mask[v * self.width..(v + 1) * self.width]
     }
+    /// The mask of a robot at `v` into `out`: the legal actions if it
+    /// functions, else only staying.
+    #[inline]
+    pub fn write_mask(&self, v: NodeId, functioning: bool, out: &mut [i8]) {
+        if functioning {
+            for (m, &x) in out.iter_mut().zip(self.mask(v)) {
+                *m = x as i8;
+            }
+        } else {
+            out.fill(0);
+            out[self.width - 1] = 1;
+        }
+    }
     /// The action that moves from `from` to `to`, if they are equal or adjacent.
     pub fn action(&self, from: NodeId, to: NodeId) -> Option<usize> {
         if from == to {
@@ -568,33 +581,49 @@ impl History {
     }
 }
 
-/// Where [`Batch`] writes what the caller sees, one entry per slot (and per
-/// robot, and per action): flat row-major slices.
-pub struct BatchView<'a> {
+/// What [`Batch`] shows and reports: one entry per slot (and per robot,
+/// and per action), flat and row-major. [`Batch::observe`] writes the first
+/// five fields, [`Batch::step`] all of them.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct BatchOutput {
     /// `[slot][robot]`: node index.
-    pub positions: &'a mut [i64],
+    pub positions: Vec<i64>,
     /// `[slot][robot][action]`: 1 if legal (a failed robot may only stay).
-    pub masks: &'a mut [i8],
+    pub masks: Vec<i8>,
     /// `[slot][robot]`: functioning.
-    pub alive: &'a mut [bool],
+    pub alive: Vec<bool>,
     /// `[slot]`: steps taken in the current episode.
-    pub t: &'a mut [i64],
+    pub t: Vec<i64>,
     /// `[slot]`: the current episode's index.
-    pub episode: &'a mut [i64],
+    pub episode: Vec<i64>,
+    /// `[slot]`: the team reward of the step (0 for an episode that was over at `t = 0`).
+    pub rewards: Vec<f64>,
+    /// `[slot]`: the episode ended by capture or by losing the team.
+    pub terminated: Vec<bool>,
+    /// `[slot]`: the episode ended at the horizon.
+    pub truncated: Vec<bool>,
+    /// `[slot]`: `T` of the episode that ended (-1 if none did).
+    pub capture_time: Vec<i64>,
+    /// `[slot]`: targets caught in the episode that ended (-1 if none did).
+    pub captured: Vec<i64>,
 }
 
-/// What [`Batch::step`] reports per slot besides the view.
-pub struct BatchStep<'a> {
-    /// The team reward of the step (0 for an episode that was over at `t = 0`).
-    pub rewards: &'a mut [f64],
-    /// The episode ended by capture or by losing the team.
-    pub terminated: &'a mut [bool],
-    /// The episode ended at the horizon.
-    pub truncated: &'a mut [bool],
-    /// `T` of the episode that ended (-1 if none did).
-    pub capture_time: &'a mut [i64],
-    /// Targets caught in the episode that ended (-1 if none did).
-    pub captured: &'a mut [i64],
+impl BatchOutput {
+    /// Buffers for `slots` slots of `robots` robots with `actions` actions each.
+    pub fn new(slots: usize, robots: usize, actions: usize) -> Self {
+        BatchOutput {
+            positions: vec![0; slots * robots],
+            masks: vec![0; slots * robots * actions],
+            alive: vec![false; slots * robots],
+            t: vec![0; slots],
+            episode: vec![0; slots],
+            rewards: vec![0.0; slots],
+            terminated: vec![false; slots],
+            truncated: vec![false; slots],
+            capture_time: vec![-1; slots],
+            captured: vec![-1; slots],
+        }
+    }
 }
 
 /// Many episodes stepped together, each slot reset as soon as its episode ends.
@@ -637,14 +666,24 @@ impl Batch {
         }
     }
 
+    /// Buffers the size of this batch.
+    pub fn output(&self) -> BatchOutput {
+        let s = &self.stepper;
+        BatchOutput::new(
+            self.episodes.len(),
+            s.s.num_robots(),
+            s.actions.num_actions(),
+        )
+    }
+
     /// Writes every slot's positions, masks, alive flags, time and episode.
-    pub fn observe(&self, out: &mut BatchView<'_>) {
+    pub fn observe(&self, out: &mut BatchOutput) {
         for k in 0..self.episodes.len() {
             self.observe_slot(k, out);
         }
     }
 
-    fn observe_slot(&self, k: usize, out: &mut BatchView<'_>) {
+    fn observe_slot(&self, k: usize, out: &mut BatchOutput) {
         let e = &self.episodes[k];
         let nr = e.world.pos.len();
         let table = &self.stepper.actions;
@@ -654,29 +693,17 @@ impl Batch {
             out.positions[j] = p as i64;
             let alive = e.world.alive >> i & 1 == 1;
             out.alive[j] = alive;
-            let row = &mut out.masks[j * a..(j + 1) * a];
-            if alive {
-                for (m, &x) in row.iter_mut().zip(table.mask(p)) {
-                    *m = x as i8;
-                }
-            } else {
-                row.fill(0);
-                row[a - 1] = 1;
-            }
+            table.write_mask(p, alive, &mut out.masks[j * a..(j + 1) * a]);
         }
         out.t[k] = e.t as i64;
         out.episode[k] = e.index as i64;
     }
 
     /// One step of every slot with `actions[slot * N + robot]` (all in
-    /// `0..num_actions`, else nothing changes); ended episodes are reported
-    /// in `res` and their slots reset; `view` shows the slots afterwards.
-    pub fn step(
-        &mut self,
-        actions: &[i64],
-        view: &mut BatchView<'_>,
-        res: &mut BatchStep<'_>,
-    ) -> Result<(), StepError> {
+    /// `0..num_actions`, else nothing changes); `out` (of [`Batch::output`]'s
+    /// size) reports the step, ended episodes included, and shows the slots
+    /// afterwards, ended ones reset.
+    pub fn step(&mut self, actions: &[i64], out: &mut BatchOutput) -> Result<(), StepError> {
         let nr = self.stepper.s.num_robots();
         let slots = self.episodes.len();
         if actions.len() != slots * nr {
@@ -691,7 +718,7 @@ impl Batch {
         })?;
         for k in 0..slots {
             let e = &mut self.episodes[k];
-            res.rewards[k] = if e.end.is_some() {
+            out.rewards[k] = if e.end.is_some() {
                 0.0 // over at t = 0: reported now, with nothing done
             } else {
                 let row = &actions[k * nr..(k + 1) * nr];
@@ -702,21 +729,21 @@ impl Batch {
             };
             match (e.end, self.stepper.outcome(e)) {
                 (Some(end), Some(o)) => {
-                    res.terminated[k] = end != End::Horizon;
-                    res.truncated[k] = end == End::Horizon;
-                    res.capture_time[k] = o.capture_time as i64;
-                    res.captured[k] = o.captured as i64;
+                    out.terminated[k] = end != End::Horizon;
+                    out.truncated[k] = end == End::Horizon;
+                    out.capture_time[k] = o.capture_time as i64;
+                    out.captured[k] = o.captured as i64;
                     let next = e.index + slots as u64;
                     self.stepper.reset(e, next);
                 }
                 _ => {
-                    res.terminated[k] = false;
-                    res.truncated[k] = false;
-                    res.capture_time[k] = -1;
-                    res.captured[k] = -1;
+                    out.terminated[k] = false;
+                    out.truncated[k] = false;
+                    out.capture_time[k] = -1;
+                    out.captured[k] = -1;
                 }
             }
-            self.observe_slot(k, view);
+            self.observe_slot(k, out);
         }
         Ok(())
     }
@@ -755,24 +782,43 @@ mod tests {
         config::load_text("env.yaml", &yaml, ".".as_ref(), "env", &[]).unwrap()
     }
 
-    fn paths(exp: &config::Experiment) -> Policy {
+    /// One world's scenario, its fixed-path policy and a stepper over it.
+    struct Case {
+        s: Arc<Scenario>,
+        policy: Policy,
+        stepper: Stepper,
+        seed: u64,
+        key: u64,
+    }
+
+    fn case(world: &str) -> Case {
+        let exp = experiment(world);
         let cell = &exp.cells[0];
+        let s = Arc::new(cell.scenario.clone());
         let algo = cell.raw.algorithm.build();
-        algo.prepare(&cell.scenario, &Default::default())
-            .unwrap()
-            .policy
+        let policy = algo.prepare(&s, &Default::default()).unwrap().policy;
+        let (seed, key) = (cell.raw.seed, cell.key);
+        Case {
+            stepper: Stepper::new(s.clone(), seed, key, REWARDS),
+            s,
+            policy,
+            seed,
+            key,
+        }
     }
 
     #[test]
     fn stepping_fixed_paths_gives_the_simulators_outcomes_episode_by_episode() {
         for world in WORLDS {
-            let exp = experiment(world);
-            let cell = &exp.cells[0];
-            let s = Arc::new(cell.scenario.clone());
-            let policy = paths(&exp);
+            let Case {
+                s,
+                policy,
+                stepper,
+                seed,
+                key,
+            } = case(world);
             let p = policy.fixed_paths().unwrap();
-            let sim = Simulator::new(&s, cell.raw.seed, cell.key);
-            let stepper = Stepper::new(s.clone(), cell.raw.seed, cell.key, REWARDS);
+            let sim = Simulator::new(&s, seed, key);
             let mut scratch = Scratch::default();
             let mut e = stepper.episode(0);
             let mut next = vec![0; s.num_robots()];
@@ -794,33 +840,19 @@ mod tests {
     #[test]
     fn a_batch_of_fixed_path_actions_totals_the_monte_carlo_exactly() {
         for world in WORLDS {
-            let exp = experiment(world);
-            let cell = &exp.cells[0];
-            let s = Arc::new(cell.scenario.clone());
-            let policy = paths(&exp);
+            let Case {
+                s,
+                policy,
+                stepper,
+                seed,
+                key,
+            } = case(world);
             let p = policy.fixed_paths().unwrap();
             let (slots, per_slot) = (50usize, 20u64);
-            let stepper = Stepper::new(s.clone(), cell.raw.seed, cell.key, REWARDS);
             let table = stepper.actions().clone();
             let mut batch = Batch::new(stepper, slots);
             let nr = s.num_robots();
-            let a = table.num_actions();
-            let (mut pos, mut masks, mut alive) = (
-                vec![0i64; slots * nr],
-                vec![0i8; slots * nr * a],
-                vec![false; slots * nr],
-            );
-            let (mut t, mut episode) = (vec![0i64; slots], vec![0i64; slots]);
-            let (mut rw, mut term, mut trunc) =
-                (vec![0.0; slots], vec![false; slots], vec![false; slots]);
-            let (mut ct, mut caught) = (vec![0i64; slots], vec![0i64; slots]);
-            let mut view = BatchView {
-                positions: &mut pos,
-                masks: &mut masks,
-                alive: &mut alive,
-                t: &mut t,
-                episode: &mut episode,
-            };
+            let mut view = batch.output();
             batch.observe(&mut view);
             let mut totals = Totals::default();
             let mut done = vec![0u64; slots];
@@ -838,28 +870,20 @@ mod tests {
                         };
                     }
                 }
-                let mut res = BatchStep {
-                    rewards: &mut rw,
-                    terminated: &mut term,
-                    truncated: &mut trunc,
-                    capture_time: &mut ct,
-                    captured: &mut caught,
-                };
-                batch.step(&actions, &mut view, &mut res).unwrap();
+                batch.step(&actions, &mut view).unwrap();
                 for (k, d) in done.iter_mut().enumerate() {
-                    if res.capture_time[k] >= 0 && *d < per_slot {
+                    if view.capture_time[k] >= 0 && *d < per_slot {
                         *d += 1;
                         totals.add(EpisodeOutcome {
-                            capture_time: res.capture_time[k] as u32,
-                            captured: res.captured[k] as u32,
+                            capture_time: view.capture_time[k] as u32,
+                            captured: view.captured[k] as u32,
                             robot_steps: 0,
                         });
                     }
                 }
             }
             let runs = slots as u64 * per_slot;
-            let mc =
-                montecarlo::evaluate(&s, &policy, cell.raw.seed, cell.key, runs, &|_| {}).unwrap();
+            let mc = montecarlo::evaluate(&s, &policy, seed, key, runs, &|_| {}).unwrap();
             assert_eq!(
                 (totals.runs, totals.sum_t, totals.sum_t2, totals.sum_caught),
                 (mc.runs, mc.sum_t, mc.sum_t2, mc.sum_caught),
@@ -870,9 +894,7 @@ mod tests {
 
     #[test]
     fn actions_follow_edge_order_and_bad_input_changes_nothing() {
-        let exp = experiment("failure: {in_execution: 0.0}");
-        let s = Arc::new(exp.cells[0].scenario.clone());
-        let stepper = Stepper::new(s.clone(), 0, 0, REWARDS);
+        let Case { s, stepper, .. } = case("failure: {in_execution: 0.0}");
         let table = stepper.actions();
         let g = &s.graph;
         assert_eq!(table.num_actions(), g.max_degree() + 1);

@@ -155,25 +155,25 @@ def load(source: Source, overrides: Mapping[str, Any] | Sequence[str] | None = N
     )
 
 
-def _positive_int(value: Any, what: str, top: int) -> int:
+def _int(value: Any, what: str) -> int:
+    """An integer argument (numpy integers too; not a bool, not a float)."""
     if isinstance(value, (bool, np.bool_)):
         raise TypeError(f"{what} must be an integer, got a bool")
     try:
-        v = operator.index(value)
+        return operator.index(value)
     except TypeError:
         raise TypeError(f"{what} must be an integer, got {value!r}") from None
+
+
+def _positive_int(value: Any, what: str, top: int) -> int:
+    v = _int(value, what)
     if not 1 <= v <= top:
         raise ValueError(f"{what} must be in 1..{top}, got {v}")
     return v
 
 
 def _index(value: Any, what: str) -> int:
-    if isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{what} must be an integer, got a bool")
-    try:
-        v = operator.index(value)
-    except TypeError:
-        raise TypeError(f"{what} must be an integer, got {value!r}") from None
+    v = _int(value, what)
     if v < 0:
         raise ValueError(f"{what} must be >= 0, got {v}")
     return v

@@ -22,7 +22,7 @@ use pyo3::types::{PyBool, PyDict, PyInt, PyList, PyString, PyTuple};
 use rmures::algo::learners::episode::Rewards;
 use rmures::algo::{AlgorithmSpec, FixedPathsAlgorithm, FixedPathsParams};
 use rmures::config::{self, Experiment, Override};
-use rmures::env::{Batch, BatchStep, BatchView, End, Episode, History, StepError, Stepper};
+use rmures::env::{Batch, BatchOutput, End, Episode, History, StepError, Stepper};
 use rmures::exact::{self, ExactLimits};
 use rmures::graph::{Graph, NodeId};
 use rmures::label::Label;
@@ -535,29 +535,64 @@ fn array2<T: numpy::Element>(
         .map_err(|e| InternalError::new_err(e.to_string()))
 }
 
-/// The rewards and history discount of a cell: the given values, else the
-/// cell's learner's (`v2dn`/`vdn`), else the paper's (-1, 100, 0.9).
-fn learning_defaults(
-    c: &config::Cell,
-    step_reward: Option<f64>,
-    capture_reward: Option<f64>,
-    beta: Option<f64>,
-) -> PyResult<(Rewards, f64)> {
-    let (b, s, r) = match &c.raw.algorithm {
-        AlgorithmSpec::V2dn(p) | AlgorithmSpec::Vdn(p) => (p.beta, p.step_reward, p.capture_reward),
-        _ => (0.9, -1.0, 100.0),
-    };
-    let rewards = Rewards {
-        step: finite("step_reward", step_reward.unwrap_or(s))?,
-        capture: finite("capture_reward", capture_reward.unwrap_or(r))?,
-    };
-    let beta = finite("history_discount", beta.unwrap_or(b))?;
-    if !(0.0..=1.0).contains(&beta) {
-        return Err(PyValueError::new_err(format!(
-            "history_discount must be in [0, 1], got {beta}"
-        )));
+/// What both environments are built from: a stepper over cell `cell`'s
+/// world with the seed given (else the experiment's), and the history
+/// discount. Rewards and discount are the values given, else the cell's
+/// learner's (`v2dn`/`vdn`), else the paper's (-1, 100, 0.9).
+struct EnvParts {
+    stepper: Stepper,
+    beta: f64,
+    cell_key: u64,
+    seed: u64,
+}
+
+impl EnvParts {
+    fn new(
+        experiment: &PyExperiment,
+        cell: usize,
+        seed: Option<u64>,
+        history_discount: Option<f64>,
+        step_reward: Option<f64>,
+        capture_reward: Option<f64>,
+    ) -> PyResult<Self> {
+        let c = experiment.cell(cell)?;
+        let (b, s, r) = match &c.raw.algorithm {
+            AlgorithmSpec::V2dn(p) | AlgorithmSpec::Vdn(p) => {
+                (p.beta, p.step_reward, p.capture_reward)
+            }
+            _ => (0.9, -1.0, 100.0),
+        };
+        let rewards = Rewards {
+            step: finite("step_reward", step_reward.unwrap_or(s))?,
+            capture: finite("capture_reward", capture_reward.unwrap_or(r))?,
+        };
+        let beta = finite("history_discount", history_discount.unwrap_or(b))?;
+        if !(0.0..=1.0).contains(&beta) {
+            return Err(PyValueError::new_err(format!(
+                "history_discount must be in [0, 1], got {beta}"
+            )));
+        }
+        let seed = seed.unwrap_or(c.raw.seed);
+        Ok(EnvParts {
+            stepper: Stepper::new(Arc::new(c.scenario.clone()), seed, c.key, rewards),
+            beta,
+            cell_key: c.key,
+            seed,
+        })
     }
-    Ok((rewards, beta))
+}
+
+/// The graph of a stepper's world, for Python.
+fn graph_of(s: &Stepper) -> PyGraph {
+    PyGraph {
+        g: s.scenario().graph.clone(),
+    }
+}
+
+/// `(step_reward, capture_reward)` of a stepper.
+fn rewards_of(s: &Stepper) -> (f64, f64) {
+    let r = s.rewards();
+    (r.step, r.capture)
 }
 
 fn finite(what: &str, v: f64) -> PyResult<f64> {
@@ -600,49 +635,32 @@ impl PyVectorEnv {
     }
 }
 
-/// The view of a batch as fresh numpy arrays.
-struct ViewBufs {
-    positions: Vec<i64>,
-    masks: Vec<i8>,
-    alive: Vec<bool>,
-    t: Vec<i64>,
-    episode: Vec<i64>,
-}
-
-impl ViewBufs {
-    fn new(e: usize, n: usize, a: usize) -> Self {
-        ViewBufs {
-            positions: vec![0; e * n],
-            masks: vec![0; e * n * a],
-            alive: vec![false; e * n],
-            t: vec![0; e],
-            episode: vec![0; e],
-        }
+/// A batch's buffers as fresh numpy arrays (moved, not copied): the view
+/// (positions, masks, alive, t, episode), then with `step` what the step did
+/// (rewards, terminated, truncated, capture_time, captured).
+fn output_to_py(
+    py: Python<'_>,
+    out: BatchOutput,
+    (e, n, a): (usize, usize, usize),
+    step: bool,
+) -> PyResult<Vec<Bound<'_, PyAny>>> {
+    let masks = Array3::from_shape_vec((e, n, a), out.masks)
+        .map_err(|x| InternalError::new_err(x.to_string()))?;
+    let mut v = vec![
+        array2(py, out.positions, e, n)?.into_any(),
+        masks.into_pyarray(py).into_any(),
+        array2(py, out.alive, e, n)?.into_any(),
+        PyArray1::from_vec(py, out.t).into_any(),
+        PyArray1::from_vec(py, out.episode).into_any(),
+    ];
+    if step {
+        v.push(PyArray1::from_vec(py, out.rewards).into_any());
+        v.push(PyArray1::from_vec(py, out.terminated).into_any());
+        v.push(PyArray1::from_vec(py, out.truncated).into_any());
+        v.push(PyArray1::from_vec(py, out.capture_time).into_any());
+        v.push(PyArray1::from_vec(py, out.captured).into_any());
     }
-    fn view(&mut self) -> BatchView<'_> {
-        BatchView {
-            positions: &mut self.positions,
-            masks: &mut self.masks,
-            alive: &mut self.alive,
-            t: &mut self.t,
-            episode: &mut self.episode,
-        }
-    }
-    fn into_py<'py>(
-        self,
-        py: Python<'py>,
-        (e, n, a): (usize, usize, usize),
-    ) -> PyResult<Vec<Bound<'py, PyAny>>> {
-        let masks = Array3::from_shape_vec((e, n, a), self.masks)
-            .map_err(|x| InternalError::new_err(x.to_string()))?;
-        Ok(vec![
-            array2(py, self.positions, e, n)?.into_any(),
-            masks.into_pyarray(py).into_any(),
-            array2(py, self.alive, e, n)?.into_any(),
-            PyArray1::from_vec(py, self.t).into_any(),
-            PyArray1::from_vec(py, self.episode).into_any(),
-        ])
-    }
+    Ok(v)
 }
 
 #[pymethods]
@@ -663,14 +681,11 @@ impl PyVectorEnv {
                     "num_envs must be in 1..={MAX_ENVS}, got {num_envs}"
                 )));
             }
-            let c = experiment.cell(cell)?;
-            let (rewards, _) = learning_defaults(c, step_reward, capture_reward, None)?;
-            let seed = seed.unwrap_or(c.raw.seed);
-            let stepper = Stepper::new(Arc::new(c.scenario.clone()), seed, c.key, rewards);
+            let parts = EnvParts::new(experiment, cell, seed, None, step_reward, capture_reward)?;
             Ok(PyVectorEnv {
-                batch: Batch::new(stepper, num_envs),
-                cell_key: c.key,
-                seed,
+                batch: Batch::new(parts.stepper, num_envs),
+                cell_key: parts.cell_key,
+                seed: parts.seed,
             })
         })
     }
@@ -692,15 +707,12 @@ impl PyVectorEnv {
     /// The graph.
     #[getter]
     fn graph(&self) -> PyGraph {
-        PyGraph {
-            g: self.batch.stepper().scenario().graph.clone(),
-        }
+        graph_of(self.batch.stepper())
     }
     /// `(step_reward, capture_reward)`.
     #[getter]
     fn rewards(&self) -> (f64, f64) {
-        let r = self.batch.stepper().rewards();
-        (r.step, r.capture)
+        rewards_of(self.batch.stepper())
     }
     /// Every slot back to episode `i` (streams of `seed` if given); returns
     /// (positions, masks, alive, t, episode).
@@ -721,10 +733,9 @@ impl PyVectorEnv {
     /// The current (positions, masks, alive, t, episode).
     fn observe<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyAny>>> {
         guard(|| {
-            let dims = self.shape();
-            let mut bufs = ViewBufs::new(dims.0, dims.1, dims.2);
-            self.batch.observe(&mut bufs.view());
-            bufs.into_py(py, dims)
+            let mut out = self.batch.output();
+            self.batch.observe(&mut out);
+            output_to_py(py, out, self.shape(), false)
         })
     }
     /// One step with `actions` (int64, `(num_envs, num_robots)`, C order);
@@ -747,27 +758,9 @@ impl PyVectorEnv {
             let acts = actions
                 .as_slice()
                 .map_err(|_| PyValueError::new_err("actions must be C-contiguous"))?;
-            let mut bufs = ViewBufs::new(dims.0, dims.1, dims.2);
-            let (mut rewards, mut terminated, mut truncated) =
-                (vec![0.0; e], vec![false; e], vec![false; e]);
-            let (mut capture_time, mut captured) = (vec![0i64; e], vec![0i64; e]);
-            let mut res = BatchStep {
-                rewards: &mut rewards,
-                terminated: &mut terminated,
-                truncated: &mut truncated,
-                capture_time: &mut capture_time,
-                captured: &mut captured,
-            };
-            self.batch
-                .step(acts, &mut bufs.view(), &mut res)
-                .map_err(step_error)?;
-            let mut out = bufs.into_py(py, dims)?;
-            out.push(PyArray1::from_vec(py, rewards).into_any());
-            out.push(PyArray1::from_vec(py, terminated).into_any());
-            out.push(PyArray1::from_vec(py, truncated).into_any());
-            out.push(PyArray1::from_vec(py, capture_time).into_any());
-            out.push(PyArray1::from_vec(py, captured).into_any());
-            Ok(out)
+            let mut out = self.batch.output();
+            self.batch.step(acts, &mut out).map_err(step_error)?;
+            output_to_py(py, out, dims, true)
         })
     }
 }
@@ -803,14 +796,7 @@ impl PyParallel {
         for (i, &p) in e.positions().iter().enumerate() {
             self.history
                 .write_observation(i, p, &mut obs[i * 2 * n..(i + 1) * 2 * n]);
-            let row = &mut masks[i * a..(i + 1) * a];
-            if e.alive() >> i & 1 == 1 {
-                for (m, &x) in row.iter_mut().zip(table.mask(p)) {
-                    *m = x as i8;
-                }
-            } else {
-                row[a - 1] = 1;
-            }
+            table.write_mask(p, e.alive() >> i & 1 == 1, &mut masks[i * a..(i + 1) * a]);
         }
         let alive: Vec<bool> = (0..nr).map(|i| e.alive() >> i & 1 == 1).collect();
         Ok(vec![
@@ -834,19 +820,23 @@ impl PyParallel {
         capture_reward: Option<f64>,
     ) -> PyResult<Self> {
         guard(|| {
-            let c = experiment.cell(cell)?;
-            let (rewards, beta) =
-                learning_defaults(c, step_reward, capture_reward, history_discount)?;
-            let seed = seed.unwrap_or(c.raw.seed);
-            let s = &c.scenario;
-            Ok(PyParallel {
-                history: History::new(s.num_robots(), s.num_nodes(), beta),
-                stepper: Stepper::new(Arc::new(s.clone()), seed, c.key, rewards),
-                episode: None,
-                cell_key: c.key,
+            let parts = EnvParts::new(
+                experiment,
+                cell,
                 seed,
+                history_discount,
+                step_reward,
+                capture_reward,
+            )?;
+            let sc = parts.stepper.scenario();
+            Ok(PyParallel {
+                history: History::new(sc.num_robots(), sc.num_nodes(), parts.beta),
+                stepper: parts.stepper,
+                episode: None,
+                cell_key: parts.cell_key,
+                seed: parts.seed,
                 next: 0,
-                beta,
+                beta: parts.beta,
             })
         })
     }
@@ -893,15 +883,12 @@ impl PyParallel {
     /// The graph.
     #[getter]
     fn graph(&self) -> PyGraph {
-        PyGraph {
-            g: self.stepper.scenario().graph.clone(),
-        }
+        graph_of(&self.stepper)
     }
     /// `(step_reward, capture_reward)`.
     #[getter]
     fn rewards(&self) -> (f64, f64) {
-        let r = self.stepper.rewards();
-        (r.step, r.capture)
+        rewards_of(&self.stepper)
     }
     /// Starts the next episode (episode 0 of `seed`'s streams if given);
     /// returns (observations, masks, alive) and runs out an episode in which
