@@ -62,6 +62,15 @@ Source = Union[str, "os.PathLike[str]", Mapping[str, Any], Experiment]
 MAX_SEED = 2**64 - 1
 
 
+def __getattr__(name: str) -> Any:
+    """``rmures.pettingzoo`` is imported on first use (it needs pettingzoo and gymnasium)."""
+    if name == "pettingzoo":
+        import importlib
+
+        return importlib.import_module(".pettingzoo", __name__)
+    raise AttributeError(f"module 'rmures' has no attribute {name!r}")
+
+
 def _looks_like_yaml(s: str) -> bool:
     """True if a string is experiment text rather than a file name."""
     if "\n" in s:

@@ -164,3 +164,16 @@ def test_seeds_repeat_and_reset_moves_on():
     assert e.episode == 1
     e.reset(seed=3)
     assert e.episode == 0 and e.state().tolist() == first
+
+
+def test_black_death_keeps_a_fixed_team(quickstart):
+    from pettingzoo.utils.wrappers import BlackDeathParallelV4
+
+    exp = rmures.load(quickstart, {"failure.in_execution": 0.05})
+    e = BlackDeathParallelV4(parallel_env(exp))
+    for seed in range(3):
+        obs, infos = e.reset(seed=seed)
+        team = list(e.agents)
+        while e.agents:
+            obs, rew, term, trunc, infos = e.step({a: e.action_space(a).sample() for a in e.agents})
+            assert set(obs) == set(team)
