@@ -20,7 +20,8 @@ engine's episodes. Without a seed the experiment's seed is used.
   ``step_reward`` (default -1) without capture, ``capture_reward`` (default
   100) per target caught.
 - A robot that fails is terminated in that step and leaves ``agents``;
-  robots that fail before deployment are absent from ``agents`` at reset.
+  robots that fail before deployment are absent from ``agents`` at reset
+  (and an episode over at ``t = 0``, a target starting on a robot, has none).
   Capture (of every target) terminates everyone; the horizon truncates
   everyone. When the last robot fails but stationary sensors remain, the rest
   of the episode runs out at once and its rewards are added to that step's.
@@ -132,10 +133,12 @@ class RmuresParallelEnv(ParallelEnv[AgentID, np.ndarray, int]):
     ) -> tuple[dict[AgentID, np.ndarray], dict[AgentID, dict[str, Any]]]:
         """Starts the next episode (episode 0 of ``seed``'s streams if given;
         ``options`` are accepted and ignored). Returns observations and infos
-        of the robots that function after pre-deployment failures."""
+        of the robots that function after pre-deployment failures (none if
+        the episode is over at ``t = 0``: a target starts on a robot)."""
         obs, masks, alive = self._core.reset(_seed(seed))
         self._started = True
-        self.agents = [a for a, up in zip(self.possible_agents, alive) if up]
+        over = self._core.status()[2] is not None  # a target caught at t = 0, or nobody to search
+        self.agents = [] if over else [a for a, up in zip(self.possible_agents, alive) if up]
         out = self._dicts(self.agents, obs, masks)
         if self.render_mode == "human":
             self.render()

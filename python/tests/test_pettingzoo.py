@@ -154,6 +154,12 @@ def test_a_team_out_before_deployment_has_no_agents():
     assert sensors.agents == [] and sensors.outcome() is not None
 
 
+def test_a_capture_at_t0_leaves_no_agents():
+    e = parallel_env(line(target={"motion": "stationary", "start": {"node": 1}}))
+    obs, infos = e.reset()
+    assert e.agents == [] and obs == {} and e.outcome() == (0, 1)
+
+
 def test_seeds_repeat_and_reset_moves_on():
     e = parallel_env(rmures.load(LINE, {"target.motion": "random_walk", "target.start": "uniform"}))
     assert e.episode is None and e.t == 0
