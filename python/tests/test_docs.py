@@ -51,3 +51,26 @@ def test_the_tabular_example_learns_and_is_scored_exactly():
     assert "learned paths: exact RS" in done.stdout
     rs = float(re.search(r"exact RS ([0-9.]+) \(E\[T\]", done.stdout).group(1))
     assert 0 < rs < 1
+
+
+def test_every_public_name_has_a_docstring():
+    import inspect
+
+    import rmures
+    import rmures.pettingzoo
+
+    missing = []
+    for module in (rmures, rmures.pettingzoo):
+        for name in module.__all__:
+            obj = getattr(module, name)
+            if not (inspect.isclass(obj) or inspect.isroutine(obj)):
+                continue
+            if not (obj.__doc__ or "").strip():
+                missing.append(f"{module.__name__}.{name}")
+            if inspect.isclass(obj) and not issubclass(obj, BaseException):
+                for attr, member in vars(obj).items():
+                    if attr.startswith("_") or not (callable(member) or isinstance(member, property)):
+                        continue
+                    if not (getattr(member, "__doc__", None) or "").strip():
+                        missing.append(f"{module.__name__}.{name}.{attr}")
+    assert not missing, missing
