@@ -30,6 +30,7 @@
 //! whose exact figures fill the `exact_*` keys, and whose networks are the
 //! `weights.json` artefact `rmures eval` replays.
 
+use super::checks;
 use super::encoder::HistoryEncoder;
 use super::episode::{Actor, EpisodeCollector, Rewards, Trajectory};
 use super::softmax_policy::{draw, TrainedPolicies};
@@ -114,27 +115,26 @@ impl Algorithm for CePg {
     }
     fn check_params(&self, pr: &mut ParamProblems) {
         let p = &self.0;
-        pr.at_least("hidden", p.hidden as u64, 1);
-        pr.positive("learning_rate", p.learning_rate);
-        pr.non_negative("beta", p.beta);
+        checks::common(
+            pr,
+            p.hidden,
+            p.learning_rate,
+            p.beta,
+            p.grad_clip,
+            p.curve_every,
+        );
         pr.non_negative("dispersion", p.dispersion);
         pr.require(p.gamma > 0.0 && p.gamma <= 1.0, "gamma", || {
             format!("must be in (0, 1], got {}", p.gamma)
         });
-        if let Some(c) = p.grad_clip {
-            pr.positive("grad_clip", c);
-        }
         if let Some(l) = p.revisit_penalty {
             pr.require(l > 0.0 && l < 1.0, "revisit_penalty", || {
                 format!("must be in (0, 1) (or null for none), got {l}")
             });
         }
-        pr.at_least("curve_every", p.curve_every, 1);
     }
     fn check_scenario(&self, s: &Scenario, pr: &mut ParamProblems) {
-        pr.require(s.num_robots() <= 64, "", || {
-            format!("at most 64 robots, got {}", s.num_robots())
-        });
+        checks::team_size(s, pr);
     }
     fn prepare(&self, s: &Scenario, ctx: &PrepareContext) -> anyhow::Result<Prepared> {
         let p = &self.0;

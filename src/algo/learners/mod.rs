@@ -7,6 +7,7 @@
 //! - [`weights`]: the trained-policy artefact any learner writes and
 //!   `rmures eval` loads;
 //! - [`training`]: the learning log and curve CSV;
+//! - [`checks`]: the parameter checks every learner shares;
 //! - [`replay`]: the seeded replay buffer of the off-policy learners;
 //! - [`softmax_policy`]: per-robot softmax policies sampled at test time;
 //! - [`distribution`]: categorical cost-to-go distributions (support, C51
@@ -16,6 +17,7 @@
 //! - [`msac_searcher`]: mSAC-Searcher (decentralised soft actor-critic).
 
 pub mod ce_pg;
+pub mod checks;
 pub mod distribution;
 pub mod encoder;
 pub mod episode;

@@ -23,6 +23,7 @@
 //! greedy actors' fixed paths give the `exact_*` figures and the
 //! `weights.json` artefact.
 
+use super::checks;
 use super::encoder::HistoryEncoder;
 use super::episode::{Actor, EpisodeCollector, Rewards, Trajectory};
 use super::replay::Replay;
@@ -114,9 +115,14 @@ impl Algorithm for MsacSearcher {
     }
     fn check_params(&self, pr: &mut ParamProblems) {
         let p = &self.0;
-        pr.at_least("hidden", p.hidden as u64, 1);
-        pr.positive("learning_rate", p.learning_rate);
-        pr.non_negative("beta", p.beta);
+        checks::common(
+            pr,
+            p.hidden,
+            p.learning_rate,
+            p.beta,
+            p.grad_clip,
+            p.curve_every,
+        );
         pr.positive("temperature", p.temperature);
         pr.require(p.gamma > 0.0 && p.gamma <= 1.0, "gamma", || {
             format!("must be in (0, 1], got {}", p.gamma)
@@ -126,15 +132,9 @@ impl Algorithm for MsacSearcher {
         });
         pr.at_least("replay_capacity", p.replay_capacity as u64, 1);
         pr.at_least("batch", p.batch as u64, 1);
-        if let Some(c) = p.grad_clip {
-            pr.positive("grad_clip", c);
-        }
-        pr.at_least("curve_every", p.curve_every, 1);
     }
     fn check_scenario(&self, s: &Scenario, pr: &mut ParamProblems) {
-        pr.require(s.num_robots() <= 64, "", || {
-            format!("at most 64 robots, got {}", s.num_robots())
-        });
+        checks::team_size(s, pr);
     }
     fn prepare(&self, s: &Scenario, ctx: &PrepareContext) -> anyhow::Result<Prepared> {
         let p = &self.0;

@@ -31,6 +31,7 @@
 //! passes go through the history encoder ([`super::encoder`]), so a step
 //! costs `O(hidden)` per candidate action.
 
+use super::checks;
 use super::encoder::HistoryEncoder;
 use super::episode::{Actor, EpisodeCollector, Rewards, Trajectory};
 use super::training::{json_f64, TrainingLog};
@@ -164,10 +165,15 @@ impl Algorithm for LearnerAlgorithm {
     }
     fn check_params(&self, pr: &mut ParamProblems) {
         let p = &self.params;
-        pr.at_least("hidden", p.hidden as u64, 1);
+        checks::common(
+            pr,
+            p.hidden,
+            p.learning_rate,
+            p.beta,
+            p.grad_clip,
+            p.curve_every,
+        );
         pr.within("epsilon", p.epsilon, 0.0, 1.0);
-        pr.positive("learning_rate", p.learning_rate);
-        pr.non_negative("beta", p.beta);
         pr.positive("temperature", p.temperature);
         if !self.v2dn && p.temperature != 1.0 {
             pr.push(
@@ -175,15 +181,9 @@ impl Algorithm for LearnerAlgorithm {
                 "the sum mixer has no temperature (v2dn only)",
             );
         }
-        if let Some(c) = p.grad_clip {
-            pr.positive("grad_clip", c);
-        }
-        pr.at_least("curve_every", p.curve_every, 1);
     }
     fn check_scenario(&self, s: &Scenario, pr: &mut ParamProblems) {
-        pr.require(s.num_robots() <= 64, "", || {
-            format!("at most 64 robots, got {}", s.num_robots())
-        });
+        checks::team_size(s, pr);
     }
     fn prepare(&self, s: &Scenario, ctx: &PrepareContext) -> anyhow::Result<Prepared> {
         let mut tr = Trainer::new(s, &self.params, self.mixer(), self.train_failures(), ctx);
