@@ -13,7 +13,10 @@ fn refused_quickly(what: &str, text: &str) -> String {
         .unwrap_or_else(|| panic!("{what}: accepted"))
         .to_string();
     let took = t0.elapsed();
-    assert!(took < Duration::from_millis(500), "{what}: {took:?}");
+    // a guard against the quadratic and all-pairs blow-ups (30 s and more
+    // before), not a timing: the suite runs in parallel on 2 busy cores, so
+    // the figure itself (milliseconds idle) is not asserted
+    assert!(took < Duration::from_secs(5), "{what}: {took:?}");
     e
 }
 
