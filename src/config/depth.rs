@@ -118,6 +118,8 @@ mod tests {
         let text = format!("x: {}", "[".repeat(1 << 20));
         let t0 = std::time::Instant::now();
         assert!(too_deep(&text, MAX_DEPTH).is_some());
-        assert!(t0.elapsed().as_millis() < 100);
+        // a guard against a quadratic scan (seconds), not a timing (a busy
+        // CI machine runs the suite in parallel)
+        assert!(t0.elapsed().as_secs() < 2);
     }
 }

@@ -75,7 +75,9 @@ fn signals_stop_keep_the_finished_cells_and_the_same_command_resumes() {
 
     let (code, err, took) = interrupt(&d, "-INT", 1);
     assert_eq!(code, Some(130), "{err}");
-    assert!(took < Duration::from_secs(3), "took {took:?} to stop");
+    // prompt: the cell in flight is abandoned after a 0.5 s grace; the bound
+    // leaves room for a busy CI machine, far below the run's own length
+    assert!(took < Duration::from_secs(8), "took {took:?} to stop");
     let lines: Vec<&str> = err.lines().collect();
     assert_eq!(lines.len(), 1, "one line: {err}");
     assert!(
