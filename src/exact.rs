@@ -355,7 +355,9 @@ fn scheduled_failure(
 /// Steps 2-4 of time `t` for every state: the target moves (by the model's
 /// rule, the reactive one fleeing the functioning robots at `p_{t-1}`), the
 /// robots move, and the mass they catch (on a node, by a swap, or at a
-/// sensor) is removed; returns it.
+/// sensor) is removed; returns it. Kept out of line: inlined into
+/// `evaluate_forced`, LLVM's choices for the whole recursion varied with
+/// unrelated changes (up to 9 % more instructions, callgrind).
 #[inline(never)]
 fn move_and_capture(
     s: &Scenario,

@@ -124,9 +124,7 @@ impl Algorithm for CePg {
             p.curve_every,
         );
         pr.non_negative("dispersion", p.dispersion);
-        pr.require(p.gamma > 0.0 && p.gamma <= 1.0, "gamma", || {
-            format!("must be in (0, 1], got {}", p.gamma)
-        });
+        checks::discount(pr, "gamma", p.gamma);
         if let Some(l) = p.revisit_penalty {
             pr.require(l > 0.0 && l < 1.0, "revisit_penalty", || {
                 format!("must be in (0, 1) (or null for none), got {l}")

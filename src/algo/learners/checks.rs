@@ -1,6 +1,6 @@
 //! The parameter checks every learner shares: network size, learning rate,
 //! history discount, gradient clipping, curve blocks, and the team size the
-//! 64-bit alive masks allow.
+//! 64-bit alive masks allow, and discounts in `(0, 1]`.
 
 use crate::algo::ParamProblems;
 use crate::model::Scenario;
@@ -28,5 +28,12 @@ pub fn common(
 pub fn team_size(s: &Scenario, pr: &mut ParamProblems) {
     pr.require(s.num_robots() <= 64, "", || {
         format!("at most 64 robots, got {}", s.num_robots())
+    });
+}
+
+/// A discount `key` in `(0, 1]`.
+pub fn discount(pr: &mut ParamProblems, key: &str, v: f64) {
+    pr.require(v > 0.0 && v <= 1.0, key, || {
+        format!("must be in (0, 1], got {v}")
     });
 }

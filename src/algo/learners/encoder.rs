@@ -73,7 +73,8 @@ impl HistoryEncoder {
     /// Adds into `grad` the gradient of `sum_k go[k] * out_k` for one robot's
     /// `l = go.len()` transitions: `pos[k]` is its node at `k` (`k = 0..=l`,
     /// `pos[k + 1]` the action of transition `k`), `pre[k * hidden..]` the
-    /// pre-activations of transition `k`'s pass. `dscratch` is scratch.
+    /// pre-activations of transition `k`'s pass: [`HistoryEncoder::backward_moves`]
+    /// with one move per transition. `dscratch` is scratch.
     pub fn backward(
         &self,
         net: &Mlp,
@@ -83,28 +84,8 @@ impl HistoryEncoder {
         grad: &mut [f64],
         dscratch: &mut Vec<f64>,
     ) {
-        let h = net.hidden();
-        let l = go.len();
-        if dscratch.len() < (l + 1) * h {
-            dscratch.resize((l + 1) * h, 0.0);
-        }
-        // every d_k is written in full below; only the recursion's accumulator starts at 0
-        let (d_all, rest) = dscratch.split_at_mut(l * h);
-        let acc = &mut rest[..h];
-        acc.iter_mut().for_each(|a| *a = 0.0);
-        for k in 0..l {
-            let d = &mut d_all[k * h..(k + 1) * h];
-            net.backward_scalar_from_pre(&pre[k * h..(k + 1) * h], go[k], grad, d);
-            net.add_to_input_column(grad, self.n + pos[k + 1], d);
-        }
-        // history columns: U_k = d_k + beta U_{k+1}; dW1[:, p_k] += U_k
-        for k in (0..l).rev() {
-            let d = &d_all[k * h..(k + 1) * h];
-            for (a, &dk) in acc.iter_mut().zip(d) {
-                *a = dk + self.beta * *a;
-            }
-            net.add_to_input_column(grad, pos[k], acc);
-        }
+        let moves: Vec<(usize, usize)> = (0..go.len()).map(|k| (k, k + 1)).collect();
+        self.backward_moves(net, pos, &moves, &pos[1..], pre, go, grad, dscratch);
     }
 
     /// The network's output for every move from `p` (closed-neighbourhood
@@ -153,6 +134,12 @@ impl HistoryEncoder {
         let tmp = &mut tmp[..h];
         for (k, &(from, to)) in moves.iter().enumerate() {
             let d = &mut d_all[k * h..(k + 1) * h];
+            if to == from + 1 {
+                // one move: its gradient is the step's, written in place
+                net.backward_scalar_from_pre(&pre[from * h..to * h], go[from], grad, d);
+                net.add_to_input_column(grad, self.n + dests[from], d);
+                continue;
+            }
             d.iter_mut().for_each(|x| *x = 0.0);
             for m in from..to {
                 net.backward_scalar_from_pre(&pre[m * h..(m + 1) * h], go[m], grad, tmp);

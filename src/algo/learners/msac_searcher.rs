@@ -124,12 +124,8 @@ impl Algorithm for MsacSearcher {
             p.curve_every,
         );
         pr.positive("temperature", p.temperature);
-        pr.require(p.gamma > 0.0 && p.gamma <= 1.0, "gamma", || {
-            format!("must be in (0, 1], got {}", p.gamma)
-        });
-        pr.require(p.polyak > 0.0 && p.polyak <= 1.0, "polyak", || {
-            format!("must be in (0, 1], got {}", p.polyak)
-        });
+        checks::discount(pr, "gamma", p.gamma);
+        checks::discount(pr, "polyak", p.polyak);
         pr.at_least("replay_capacity", p.replay_capacity as u64, 1);
         pr.at_least("batch", p.batch as u64, 1);
     }
