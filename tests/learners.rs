@@ -243,3 +243,86 @@ sweep:
         }
     }
 }
+
+/// Issue 11: the categorical learners (`pd_fac`, `drl_searcher`) train one
+/// model per graph and team when they train without failures, so the cells
+/// of a Table II row share it (trained once: only the first reports
+/// progress; same greedy paths); they are deterministic on any thread
+/// count, their greedy policy is scored exactly, their weights replay it,
+/// and several targets are refused with the parameter's key path.
+#[test]
+fn categorical_learners_share_one_model_per_team_and_replay_their_weights() {
+    use rmures::config::Cell;
+    use rmures::runner::{RunObserver, RunOptions};
+    use std::sync::Mutex;
+    struct Epochs(Mutex<Vec<(usize, u64, u64)>>);
+    impl RunObserver for Epochs {
+        fn epochs_done(&self, cell: &Cell, done: u64, total: u64) {
+            self.0.lock().unwrap().push((cell.index, done, total));
+        }
+    }
+    let yaml = r#"
+graph: {grid: {width: 3, height: 3}}
+robots: {count: 2}
+target: {start: uniform}
+failure: {predeployment: 0.2}
+algorithm: pd_fac
+evaluation: {runs: 300}
+sweep:
+  algorithm: [{pd_fac: {epochs: 200, warmup: 20, batch: 8}}, {drl_searcher: {epochs: 200, warmup: 20, batch: 8}}]
+  failure.predeployment: [0.1, 0.3]
+"#;
+    let exp = load_text("inline.yaml", yaml, ".".as_ref(), "inline", &[]).unwrap();
+    let opts = |t| RunOptions {
+        threads: Some(t),
+        ..Default::default()
+    };
+    let seen = Epochs(Mutex::new(Vec::new()));
+    let one = run(&exp, &opts(1), &seen).unwrap();
+    let two = run(&exp, &opts(2), &()).unwrap();
+    assert_eq!(
+        rmures::report::results_json(&exp, &one),
+        rmures::report::results_json(&exp, &two)
+    );
+    let trained: Vec<usize> = seen.0.lock().unwrap().iter().map(|e| e.0).collect();
+    assert!(trained.contains(&0) && trained.contains(&2), "{trained:?}");
+    assert!(
+        !trained.contains(&1) && !trained.contains(&3),
+        "{trained:?}"
+    );
+    for pair in one.cells.chunks(2) {
+        assert_eq!(
+            pair[0].extras["greedy_paths"],
+            pair[1].extras["greedy_paths"]
+        );
+        assert_ne!(
+            pair[0].exact_resiliency_score, pair[1].exact_resiliency_score,
+            "another rho, another score"
+        );
+    }
+    for (cell, name) in one.cells.iter().zip(["pd_fac", "pd_fac", "drl_searcher"]) {
+        assert_eq!(cell.algorithm, name);
+        let exact = cell.exact_resiliency_score.expect("exact figures");
+        let art = one
+            .artifacts
+            .iter()
+            .find(|(c, a)| *c == cell.cell && a.file_name == "weights.json")
+            .unwrap();
+        let w = LearnerWeights::from_json(std::str::from_utf8(&art.1.contents).unwrap()).unwrap();
+        assert!(w.support.is_some());
+        let s = &exp.cells[cell.cell].scenario;
+        let paths = w.greedy_paths(s).unwrap();
+        let replayed = rmures::exact::evaluate(s, &paths, &Default::default()).unwrap();
+        assert_eq!(replayed.resiliency_score, exact, "{name}: weights replay");
+    }
+    let bad = yaml.replace(
+        "target: {start: uniform}",
+        "target: {start: uniform, count: 2}",
+    );
+    let e = load_text("inline.yaml", &bad, ".".as_ref(), "inline", &[]).unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.contains("algorithm.pd_fac") && text.contains("needs one target"),
+        "{text}"
+    );
+}

@@ -31,6 +31,37 @@ impl std::fmt::Debug for PrepareContext<'_> {
     }
 }
 
+impl PrepareContext<'_> {
+    /// A learner's trained model `T`, trained by `train(key)` with `key` its
+    /// training streams' coordinate, or reused.
+    ///
+    /// A learner that trains without failures (`failure_blind`) learns the
+    /// same thing in every cell that differs only in its failure model (the
+    /// cells of a Table II row, Table III's cells of one graph and team), so
+    /// the paper trains one model per graph and team (baselines.md section
+    /// 0): its key is then a hash of everything but the failure model and
+    /// its parameters ([`super::planners::memo::failure_blind_key`]), and a
+    /// run trains it once. Otherwise the key is the cell's own. Either way
+    /// the model is a function of the seed and the key alone, so which cell
+    /// trains it first changes nothing.
+    pub fn trained<T: Send + Sync + 'static>(
+        &self,
+        name: &str,
+        s: &Scenario,
+        params: &impl std::fmt::Debug,
+        failure_blind: bool,
+        train: impl FnOnce(u64) -> T,
+    ) -> std::sync::Arc<T> {
+        if !failure_blind {
+            return std::sync::Arc::new(train(self.cell_key));
+        }
+        let text = super::planners::memo::failure_blind_key(name, s, params);
+        let key = crate::rng::cell_key(&text);
+        self.planners
+            .shared_value(format!("trained|{}|{text}", self.seed), || train(key))
+    }
+}
+
 /// Tells a progress listener, if any, that `done` of `total` epochs are
 /// done; only every [`PROGRESS_EVERY`] epochs and at the end, so the
 /// listener costs nothing measurable.
@@ -79,6 +110,12 @@ pub trait Algorithm: Send + Sync {
     /// Checks the parameters against the scenario (team size, graph,
     /// failure model); called once, when the cell's scenario is built.
     fn check_scenario(&self, _scenario: &Scenario, _problems: &mut ParamProblems) {}
+    /// True if its policy is stochastic whatever it learns (so
+    /// `evaluation.exact: true` is refused when the file is read, not after
+    /// the cells before it have run).
+    fn stochastic(&self) -> bool {
+        false
+    }
     /// Trains or plans; returns the policy. The checks above have passed.
     fn prepare(&self, scenario: &Scenario, ctx: &PrepareContext) -> anyhow::Result<Prepared>;
 }

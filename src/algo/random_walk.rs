@@ -68,6 +68,9 @@ impl Algorithm for RandomWalkAlgorithm {
     fn name(&self) -> &'static str {
         "random_walk"
     }
+    fn stochastic(&self) -> bool {
+        true
+    }
     fn prepare(&self, s: &Scenario, _ctx: &PrepareContext) -> anyhow::Result<Prepared> {
         Ok(Prepared {
             policy: Policy::Controller(Box::new(Walkers {

@@ -8,8 +8,11 @@
 //! adding an algorithm is one file plus one row here. A row marked `required`
 //! has no default parameters (the bare name is refused).
 
+use super::learners::categorical::CategoricalLearner;
 use super::learners::ce_pg::{CePg, CePgParams};
+use super::learners::drl_searcher::DrlSearcherParams;
 use super::learners::msac_searcher::{MsacParams, MsacSearcher};
+use super::learners::pd_fac::PdFacParams;
 use super::learners::vdn::{LearnerAlgorithm, LearnerParams};
 use super::planners::adaptive::AdaptivePlannerAlgorithm;
 use super::planners::fhpe::{Fhpe, FhpeParams};
@@ -109,6 +112,10 @@ algorithms! {
     CePg("ce_pg", CePgParams, default) => |p| Box::new(CePg(p.clone()));
     /// mSAC-Searcher: decentralised soft actor-critic with additive critics (Pu et al. 2021).
     MsacSearcher("msac_searcher", MsacParams, default) => |p| Box::new(MsacSearcher(p.clone()));
+    /// PD-FAC: distributional value factorisation, mixture of categorical cost-to-go (Sheng et al. 2022).
+    PdFac("pd_fac", PdFacParams, default) => |p| Box::new(CategoricalLearner(p.clone()));
+    /// DRL-Searcher: independent categorical learners with a recency penalty (Guo et al. 2023).
+    DrlSearcher("drl_searcher", DrlSearcherParams, default) => |p| Box::new(CategoricalLearner(p.clone()));
 }
 impl_tagged_deserialize!(AlgorithmSpec);
 

@@ -88,6 +88,16 @@ pub fn scenario(raw: &RawExperiment, graph: Arc<Graph>) -> Result<Scenario, Vec<
     for (path, message) in raw.algorithm.check_scenario(&s) {
         c.push(&path, message);
     }
+    if raw.evaluation.exact == Some(true) && raw.algorithm.build().stochastic() {
+        c.push(
+            "evaluation.exact",
+            format!(
+                "is true, but {}'s policy is stochastic, so it has no exact figures: \
+                 leave `exact` out (exact figures are then computed wherever they exist)",
+                raw.algorithm.name()
+            ),
+        );
+    }
     if !c.0.is_empty() {
         return Err(c.0);
     }

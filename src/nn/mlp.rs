@@ -14,7 +14,7 @@
 //! |-------|-------------------|----------------------------------------------------------------|
 //! | `W1`  | `input * hidden`  | column-major: column `j` is `params[j*hidden..(j+1)*hidden]`   |
 //! | `b1`  | `hidden`          |                                                                |
-//! | `W2`  | `output * hidden` | row-major: output `k` is `params[o + k*hidden..o + (k+1)*hidden]` |
+//! | `W2`  | `output * hidden` | unit-major: hidden unit `u`'s weights to every output are `params[o + u*output..o + (u+1)*output]` |
 //! | `b2`  | `output`          |                                                                |
 //!
 //! (`o = input*hidden + hidden` is where `W2` starts.)
@@ -391,6 +391,72 @@ impl Mlp {
         }
     }
 
+    /// Every output of the pass from the projection `z + input_column(j)`
+    /// into `out` (length `output`), without a cache: a categorical head's
+    /// logits for one candidate move. The hidden pre-activations are written
+    /// into `pre` (length `hidden`, for [`Mlp::backward_from_pre`]) and the
+    /// activations into `act` (scratch, length `hidden`).
+    ///
+    /// Each output is `b2_k + sum_u w2_{u,k} act_u` over the active units in
+    /// order ([`second_layer`]).
+    pub fn outputs_from_projection_plus(
+        &self,
+        z: &[f64],
+        j: usize,
+        pre: &mut [f64],
+        act: &mut [f64],
+        out: &mut [f64],
+    ) {
+        let h = self.hidden;
+        let (w1_end, b1_end, w2_end) = self.offsets();
+        let w1 = self.input_column(j);
+        let b1 = &self.params[w1_end..b1_end];
+        let (z, w1, b1, pre, act) = (&z[..h], &w1[..h], &b1[..h], &mut pre[..h], &mut act[..h]);
+        for u in 0..h {
+            let a = z[u] + w1[u] + b1[u];
+            pre[u] = a;
+            act[u] = a.max(0.0);
+        }
+        let w2 = &self.params[b1_end..w2_end];
+        let b2 = &self.params[w2_end..];
+        second_layer(w2, b2, act, &mut out[..self.output]);
+    }
+
+    /// Backward pass of any network from the stored pre-activations `pre` of
+    /// one pass: adds `sum_k go[k] d out_k / d(b2, W2, b1)` into `grad` and
+    /// writes the gradient at the first-layer projection into `dpre` (0 at
+    /// inactive units), for the caller to send to the input columns
+    /// ([`Mlp::add_to_input_column`]).
+    pub fn backward_from_pre(&self, pre: &[f64], go: &[f64], grad: &mut [f64], dpre: &mut [f64]) {
+        let h = self.hidden;
+        let (w1_end, b1_end, w2_end) = self.offsets();
+        let dpre = &mut dpre[..h];
+        dpre.iter_mut().for_each(|d| *d = 0.0);
+        let o = self.output;
+        for (gb, &g) in grad[w2_end..w2_end + o].iter_mut().zip(go) {
+            *gb += g;
+        }
+        for u in 0..h {
+            let a = pre[u];
+            if a > 0.0 {
+                let at = b1_end + u * o;
+                let mut d = 0.0;
+                for ((gw, &w), &g) in grad[at..at + o]
+                    .iter_mut()
+                    .zip(&self.params[at..at + o])
+                    .zip(go)
+                {
+                    *gw += g * a;
+                    d += g * w;
+                }
+                dpre[u] = d;
+            }
+        }
+        for (gb, &d) in grad[w1_end..b1_end].iter_mut().zip(dpre.iter()) {
+            *gb += d;
+        }
+    }
+
     /// Adds `v` (length `hidden`) to the gradient of input column `j` of
     /// `W1` in `grad` (the column a unit input `j` multiplies).
     #[inline]
@@ -403,7 +469,6 @@ impl Mlp {
 
     /// Second half of the forward pass: `cache.pre` holds `W1 x` on entry.
     fn finish<'c>(&self, cache: &'c mut MlpCache) -> &'c [f64] {
-        let h = self.hidden;
         let (w1_end, b1_end, w2_end) = self.offsets();
         let b1 = &self.params[w1_end..b1_end];
         for ((p, a), &b) in cache.pre.iter_mut().zip(cache.act.iter_mut()).zip(b1) {
@@ -412,9 +477,11 @@ impl Mlp {
         }
         let w2 = &self.params[b1_end..w2_end];
         let b2 = &self.params[w2_end..];
-        for (k, (o, &b)) in cache.out.iter_mut().zip(b2).enumerate() {
-            let row = &w2[k * h..(k + 1) * h];
-            *o = b + row.iter().zip(&cache.act).map(|(w, a)| w * a).sum::<f64>();
+        if self.output == 1 {
+            // a scalar network's sum, in the order its results were made with
+            cache.out[0] = b2[0] + w2.iter().zip(&cache.act).map(|(w, a)| w * a).sum::<f64>();
+        } else {
+            second_layer(w2, b2, &cache.act, &mut cache.out);
         }
         &cache.out
     }
@@ -469,11 +536,14 @@ impl Mlp {
         let (g_w2, g_b2) = rest.split_at_mut(w2_end - b1_end);
         let w2 = &self.params[b1_end..w2_end];
 
-        // Output layer: d/dW2[k][h] = go_k * act_h, d/db2[k] = go_k.
-        for (k, (&go, gb)) in grad_out.iter().zip(g_b2.iter_mut()).enumerate() {
+        // Output layer: d/dW2[u][k] = go_k * act_u, d/db2[k] = go_k.
+        let o = self.output;
+        for (gb, &go) in g_b2.iter_mut().zip(grad_out) {
             *gb += go;
-            if go != 0.0 {
-                for (g, &a) in g_w2[k * h..(k + 1) * h].iter_mut().zip(&cache.act) {
+        }
+        for (u, &a) in cache.act.iter().enumerate() {
+            if a != 0.0 {
+                for (g, &go) in g_w2[u * o..(u + 1) * o].iter_mut().zip(grad_out) {
                     *g += go * a;
                 }
             }
@@ -492,7 +562,7 @@ impl Mlp {
                     grad_out
                         .iter()
                         .enumerate()
-                        .map(|(k, &go)| go * w2[k * h + u])
+                        .map(|(k, &go)| go * w2[u * o + k])
                         .sum()
                 } else {
                     0.0
@@ -508,6 +578,23 @@ impl Mlp {
                 }
             }
             h0 += len;
+        }
+    }
+}
+
+/// `out = b2 + W2 act` for the unit-major `W2` (one row of `out.len()`
+/// weights per hidden unit), adding the rows of the active units (`act_u >
+/// 0`) in unit order: contiguous, vectorisable, and the same sum on every
+/// machine.
+#[inline]
+fn second_layer(w2: &[f64], b2: &[f64], act: &[f64], out: &mut [f64]) {
+    let o = out.len();
+    out.copy_from_slice(&b2[..o]);
+    for (u, &a) in act.iter().enumerate() {
+        if a > 0.0 {
+            for (x, &w) in out.iter_mut().zip(&w2[u * o..(u + 1) * o]) {
+                *x += a * w;
+            }
         }
     }
 }
@@ -547,6 +634,56 @@ pub(crate) mod tests {
             *p = uniform_sym(&mut rng, 1.0);
         }
         net
+    }
+
+    proptest! {
+        /// The cache-free multi-output pass equals the dense pass (to
+        /// rounding), and its backward from the stored pre-activations,
+        /// with the projection gradient sent to the input columns, equals
+        /// the dense backward pass.
+        #[test]
+        fn multi_output_pass_from_projection_matches_the_dense_pass(
+            n in 1usize..6,
+            hidden in 1usize..11,
+            output in 1usize..9,
+            path in proptest::collection::vec(0usize..6, 1..6),
+            dest in 0usize..6,
+            seed in any::<u64>(),
+        ) {
+            let path: Vec<usize> = path.iter().map(|&p| p % n).collect();
+            let dest = dest % n;
+            let net = random_net(2 * n, hidden, output, seed);
+            let beta = 0.7;
+            let x = encode(n, &path, beta, dest);
+            let mut z = vec![0.0; hidden];
+            for &p in &path {
+                for (zi, &w) in z.iter_mut().zip(net.input_column(p)) {
+                    *zi = beta * *zi + w;
+                }
+            }
+            let (mut pre, mut act, mut out) = (vec![0.0; hidden], vec![0.0; hidden], vec![0.0; output]);
+            net.outputs_from_projection_plus(&z, n + dest, &mut pre, &mut act, &mut out);
+            let mut cache = net.new_cache();
+            let dense = net.forward(&x, &mut cache).to_vec();
+            for k in 0..output {
+                prop_assert!((out[k] - dense[k]).abs() <= 1e-12 * (1.0 + dense[k].abs()));
+            }
+            let go: Vec<f64> = (0..output).map(|k| (k as f64 * 0.37).sin()).collect();
+            let mut want = vec![0.0; net.num_params()];
+            net.backward(&x, &cache, &go, &mut want);
+            let mut got = vec![0.0; net.num_params()];
+            let mut dpre = vec![0.0; hidden];
+            net.backward_from_pre(&pre, &go, &mut got, &mut dpre);
+            for (j, &v) in x.iter().enumerate() {
+                if v != 0.0 {
+                    let scaled: Vec<f64> = dpre.iter().map(|d| d * v).collect();
+                    net.add_to_input_column(&mut got, j, &scaled);
+                }
+            }
+            for i in 0..got.len() {
+                prop_assert!((got[i] - want[i]).abs() <= 1e-12 * (1.0 + want[i].abs()), "param {i}: {} vs {}", got[i], want[i]);
+            }
+        }
     }
 
     /// Distance from the ReLU kink that every pre-activation of the

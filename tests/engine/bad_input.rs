@@ -381,6 +381,15 @@ fn cases() -> Vec<(&'static str, String, &'static str, Option<usize>)> {
             Some(7),
         ),
         (
+            "exact figures of a stochastic policy",
+            r(
+                "algorithm: {fixed_paths: {paths: [[1, 2, 3], [1, 1, 2]]}}",
+                "algorithm: random_walk",
+            ),
+            "evaluation.exact: is true, but random_walk's policy is stochastic",
+            Some(6),
+        ),
+        (
             "start excluding everything",
             r(
                 "start: {weights: {2: 0.5, 3: 0.5}}",

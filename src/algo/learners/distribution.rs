@@ -9,9 +9,20 @@
 //! cut-off is not a capture and bootstraps like any other step. `Tz` is
 //! clamped to the support and projected onto it (C51): an atom between `z_l`
 //! and `z_{l+1}` splits its mass in proportion to its distance.
+//!
+//! A network's categorical head ([`Support::predict`]) is one [`Mlp`] with
+//! `atoms` outputs on the history encoding: the softmax of its logits for a
+//! move is `p(z | s, a)`; a robot acts to minimise `E[Z]`
+//! ([`Support::greedy`], first minimum in closed-neighbourhood order).
+
+use super::encoder::HistoryEncoder;
+use crate::graph::{Graph, NodeId};
+use crate::nn::{softmax, Mlp};
+use serde::{Deserialize, Serialize};
 
 /// The atoms `z_k = v_min + k delta`, `k = 0..atoms`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Support {
     /// The first atom.
     pub v_min: f64,
@@ -61,6 +72,116 @@ impl Support {
                 self.add_projected(cost + self.z(k), p, out);
             }
         }
+    }
+}
+
+/// Buffers of one categorical-head pass.
+#[derive(Debug, Clone, Default)]
+pub struct HeadScratch {
+    /// Hidden pre-activations of the last pass.
+    pub pre: Vec<f64>,
+    act: Vec<f64>,
+    logits: Vec<f64>,
+    /// `p(z | s, a)` of the last pass.
+    pub probs: Vec<f64>,
+}
+
+impl Support {
+    /// `p(z | s, dest)` of `net`'s head from the history projection `z`
+    /// into `sc.probs` (pre-activations in `sc.pre`); returns `E[Z]`.
+    pub fn predict(
+        &self,
+        enc: &HistoryEncoder,
+        net: &Mlp,
+        z: &[f64],
+        dest: NodeId,
+        sc: &mut HeadScratch,
+    ) -> f64 {
+        let h = net.hidden();
+        sc.pre.resize(h, 0.0);
+        sc.act.resize(h, 0.0);
+        sc.logits.resize(self.atoms, 0.0);
+        sc.probs.resize(self.atoms, 0.0);
+        net.outputs_from_projection_plus(z, enc.n + dest, &mut sc.pre, &mut sc.act, &mut sc.logits);
+        softmax(&sc.logits, &mut sc.probs);
+        self.mean(&sc.probs)
+    }
+
+    /// The move from `p` of least `E[Z]` (first minimum in
+    /// closed-neighbourhood order) and that expectation.
+    pub fn greedy(
+        &self,
+        enc: &HistoryEncoder,
+        net: &Mlp,
+        g: &Graph,
+        p: NodeId,
+        z: &[f64],
+        sc: &mut HeadScratch,
+    ) -> (NodeId, f64) {
+        let mut best = (p, f64::INFINITY);
+        for &c in g.closed_neighbourhood(p) {
+            let e = self.predict(enc, net, z, c as NodeId, sc);
+            if e < best.1 {
+                best = (c as NodeId, e);
+            }
+        }
+        best
+    }
+}
+
+impl Support {
+    /// Each robot's path of least expected cost-to-go at every step
+    /// (`t = 0..=t_max`): the greedy policy of categorical heads.
+    pub fn greedy_paths(
+        &self,
+        enc: &HistoryEncoder,
+        nets: &[Mlp],
+        g: &Graph,
+        starts: &[NodeId],
+        t_max: u32,
+    ) -> Vec<Vec<NodeId>> {
+        let sc = std::cell::RefCell::new(HeadScratch::default());
+        enc.greedy_paths_by(nets, starts, t_max, |net, p, z| {
+            self.greedy(enc, net, g, p, z, &mut sc.borrow_mut()).0
+        })
+    }
+}
+
+/// The mixture `sum_i w_i dists[i]` into `out` (cleared first).
+pub fn mixture(weights: &[f64], dists: &[&[f64]], out: &mut [f64]) {
+    out.iter_mut().for_each(|m| *m = 0.0);
+    for (&w, d) in weights.iter().zip(dists) {
+        for (m, &p) in out.iter_mut().zip(d.iter()) {
+            *m += w * p;
+        }
+    }
+}
+
+/// The cross-entropy `-sum_k target_k ln p_k`.
+pub fn cross_entropy(target: &[f64], p: &[f64]) -> f64 {
+    -target
+        .iter()
+        .zip(p)
+        .filter(|(&m, _)| m != 0.0)
+        .map(|(&m, &q)| m * q.max(f64::MIN_POSITIVE).ln())
+        .sum::<f64>()
+}
+
+/// `d/dl_i` of `cross_entropy(target, sum_j w_j softmax(l_j))` at robot
+/// `i`'s logits, where `probs = softmax(l_i)`, `w` its weight and `mix`
+/// the mixture: `-w p_k (g_k - sum_j p_j g_j)`, `g = target / mix`. With one
+/// robot of weight 1 this is `p - target`. Written into `out`.
+pub fn mixture_logit_gradient(target: &[f64], mix: &[f64], probs: &[f64], w: f64, out: &mut [f64]) {
+    let g = |k: usize| {
+        if target[k] == 0.0 {
+            0.0
+        } else {
+            target[k] / mix[k].max(f64::MIN_POSITIVE)
+        }
+    };
+    let mean: f64 = (0..probs.len()).map(|k| probs[k] * g(k)).sum();
+    for (k, o) in out.iter_mut().enumerate() {
+        *o = -w * probs[k] * (g(k) - mean);
     }
 }
 

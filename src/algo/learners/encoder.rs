@@ -159,6 +159,18 @@ impl HistoryEncoder {
         }
     }
 
+    /// Adds into `grad` the history part of a gradient `d` (length
+    /// `hidden`) at the projection of the last step of `path`:
+    /// `dW1[:, path[j]] += beta^(k - j) d`, `k = path.len() - 1`. (The
+    /// destination column is the caller's.)
+    pub fn backward_history(&self, net: &Mlp, path: &[NodeId], d: &[f64], grad: &mut [f64]) {
+        let mut u = d.to_vec();
+        for &p in path.iter().rev() {
+            net.add_to_input_column(grad, p, &u);
+            u.iter_mut().for_each(|x| *x *= self.beta);
+        }
+    }
+
     /// Each robot's greedy path from its start node, `t = 0..=t_max` (the
     /// deterministic policy of per-robot networks on this encoding).
     pub fn greedy_paths(
@@ -168,6 +180,18 @@ impl HistoryEncoder {
         starts: &[NodeId],
         t_max: u32,
     ) -> Vec<Vec<NodeId>> {
+        self.greedy_paths_by(nets, starts, t_max, |net, p, z| self.greedy(net, g, p, z).0)
+    }
+
+    /// Each robot's path from its start node, `t = 0..=t_max`, when from
+    /// node `p` with history projection `z` it moves to `choose(net, p, z)`.
+    pub fn greedy_paths_by(
+        &self,
+        nets: &[Mlp],
+        starts: &[NodeId],
+        t_max: u32,
+        choose: impl Fn(&Mlp, NodeId, &[f64]) -> NodeId,
+    ) -> Vec<Vec<NodeId>> {
         nets.iter()
             .zip(starts)
             .map(|(net, &start)| {
@@ -176,7 +200,7 @@ impl HistoryEncoder {
                 let mut z = Vec::with_capacity(net.hidden());
                 self.start(net, p, &mut z);
                 for _ in 0..t_max {
-                    p = self.greedy(net, g, p, &z).0;
+                    p = choose(net, p, &z);
                     path.push(p);
                     self.advance(net, p, &mut z);
                 }

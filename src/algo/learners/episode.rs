@@ -44,6 +44,8 @@ pub struct Trajectory {
     pub rewards: Vec<f64>,
     /// True if transition `k` ends the episode (capture or `t_max`).
     pub terminal: Vec<bool>,
+    /// True if transition `k` caught a target.
+    pub captured: Vec<bool>,
 }
 
 impl Trajectory {
@@ -54,6 +56,7 @@ impl Trajectory {
         self.len.resize(robots, 0);
         self.rewards.clear();
         self.terminal.clear();
+        self.captured.clear();
     }
     /// Number of transitions `H` (steps with a functioning team).
     pub fn steps(&self) -> usize {
@@ -172,6 +175,7 @@ impl EpisodeCollector {
             let terminal = w.targets.is_empty() || t == s.t_max;
             traj.rewards.push(r);
             traj.terminal.push(terminal);
+            traj.captured.push(caught > 0);
             actor.transition(r, terminal);
             if terminal {
                 break;

@@ -14,14 +14,20 @@
 //!   projection, Bellman target) for the distributional learners;
 //! - [`vdn`]: V2DN and VDN (value decomposition, paper Algorithm 1);
 //! - [`ce_pg`]: CE-PG (REINFORCE with a cross-entropy dispersion term);
-//! - [`msac_searcher`]: mSAC-Searcher (decentralised soft actor-critic).
+//! - [`msac_searcher`]: mSAC-Searcher (decentralised soft actor-critic);
+//! - [`categorical`]: the categorical (C51) cost-to-go learner shared by
+//!   [`pd_fac`] (PD-FAC: the robots' distributions mixed) and
+//!   [`drl_searcher`] (DRL-Searcher: independent learners, recency penalty).
 
+pub mod categorical;
 pub mod ce_pg;
 pub mod checks;
 pub mod distribution;
+pub mod drl_searcher;
 pub mod encoder;
 pub mod episode;
 pub mod msac_searcher;
+pub mod pd_fac;
 pub mod replay;
 pub mod softmax_policy;
 #[cfg(test)]

@@ -7,9 +7,12 @@
 //! the graph's node labels (checked against the scenario it is evaluated
 //! on) and, for reference, the algorithm, its team mixer's temperature and
 //! the training start nodes. The greedy policy of the networks (each robot
-//! moves to the neighbour of largest output) is deterministic, so it is a
-//! set of fixed paths that the engine evaluates exactly.
+//! moves to the neighbour of largest output, or, for the distributional
+//! learners' categorical heads, of least expected cost-to-go) is
+//! deterministic, so it is a set of fixed paths that the engine evaluates
+//! exactly.
 
+use super::distribution::Support;
 use super::encoder::HistoryEncoder;
 use crate::graph::NodeId;
 use crate::model::Scenario;
@@ -24,7 +27,8 @@ use std::path::Path;
 /// `robots[i]` is robot `i`'s flat [`Mlp`] parameter vector, layout of
 /// [`crate::nn::mlp`]: `W1` (`2n x hidden`, column-major, columns
 /// `0..n` = history nodes, `n..2n` = destination nodes, both in the order of
-/// `node_labels`), `b1` (`hidden`), `W2` (`hidden`), `b2` (1).
+/// `node_labels`), `b1` (`hidden`), `W2` (`hidden`, or `atoms x hidden`
+/// row-major for a categorical head), `b2` (1, or `atoms`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LearnerWeights {
@@ -46,6 +50,11 @@ pub struct LearnerWeights {
     pub starts: Vec<serde_json::Value>,
     /// One flat parameter vector per robot.
     pub robots: Vec<Vec<f64>>,
+    /// The atoms of a categorical head (`pd_fac`, `drl_searcher`): the
+    /// networks output `p(z | s, a)` logits and robots minimise `E[Z]`;
+    /// absent for a scalar value or score network.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub support: Option<Support>,
 }
 
 /// Format tag of [`LearnerWeights`].
@@ -71,7 +80,14 @@ impl LearnerWeights {
             temperature,
             starts: s.starts.iter().map(|&v| lab(v)).collect(),
             robots: nets.iter().map(|m| m.params().to_vec()).collect(),
+            support: None,
         }
+    }
+
+    /// The same for networks with a categorical head on `support`.
+    pub fn categorical(mut self, support: Support) -> Self {
+        self.support = Some(support);
+        self
     }
 
     /// Parses a `weights.json` artifact.
@@ -92,7 +108,8 @@ impl LearnerWeights {
 
     /// The networks, checked against a graph of `n` nodes.
     pub fn networks(&self, n: usize) -> anyhow::Result<Vec<Mlp>> {
-        let len = 2 * n * self.hidden + 2 * self.hidden + 1;
+        let out = self.support.map_or(1, |s| s.atoms);
+        let len = 2 * n * self.hidden + self.hidden + out * (self.hidden + 1);
         self.robots
             .iter()
             .enumerate()
@@ -104,7 +121,7 @@ impl LearnerWeights {
                         self.hidden
                     );
                 }
-                let mut m = Mlp::zeros(2 * n, self.hidden, 1);
+                let mut m = Mlp::zeros(2 * n, self.hidden, out);
                 m.params_mut().copy_from_slice(p);
                 Ok(m)
             })
@@ -138,7 +155,10 @@ impl LearnerWeights {
         }
         let nets = self.networks(n)?;
         let encoder = HistoryEncoder { n, beta: self.beta };
-        let mut paths = encoder.greedy_paths(&nets, &s.graph, &s.starts, s.t_max);
+        let mut paths = match self.support {
+            None => encoder.greedy_paths(&nets, &s.graph, &s.starts, s.t_max),
+            Some(sup) => sup.greedy_paths(&encoder, &nets, &s.graph, &s.starts, s.t_max),
+        };
         pad_paths(&mut paths, s.t_max);
         Ok(paths)
     }

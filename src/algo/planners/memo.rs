@@ -161,18 +161,38 @@ impl SharedPlanners {
         reg.insert(key, m.clone());
         m
     }
+
+    /// The value registered under `key`, made by `make` on first use (a
+    /// trained model that several cells share). `make` runs with the
+    /// registry locked: cells run one after the other, so nothing waits
+    /// that would not wait anyway.
+    pub fn shared_value<T: Send + Sync + 'static>(
+        &self,
+        key: String,
+        make: impl FnOnce() -> T,
+    ) -> Arc<T> {
+        let mut reg = self.0.lock().expect("planner registry");
+        if let Some(v) = reg.get(&key).and_then(|a| a.clone().downcast::<T>().ok()) {
+            return v;
+        }
+        let v = Arc::new(make());
+        reg.insert(key, v.clone());
+        v
+    }
 }
 
-/// The [`SharedPlanners::shared`] key of a failure-ignoring planner: everything of the
-/// scenario it depends on (graph, target model, starts) and its parameters.
+/// The [`SharedPlanners::shared`] key of a failure-ignoring planner or
+/// learner: everything of the scenario but its failure model (graph, target
+/// model, starts, capture rule, horizon) and its parameters.
 pub fn failure_blind_key(name: &str, s: &Scenario, params: &impl std::fmt::Debug) -> String {
     format!(
-        "{name}|{}|{:?}|{:?}|{:?}|{:?}|{params:?}",
+        "{name}|{}|{:?}|{:?}|{:?}|{:?}|{}|{params:?}",
         s.graph.name(),
         s.graph.edges(),
-        s.target.motion,
-        s.target.start,
-        s.starts
+        s.target,
+        s.starts,
+        s.capture,
+        s.t_max
     )
 }
 
