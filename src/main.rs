@@ -295,7 +295,7 @@ enum BenchWhat {
     Engine,
     /// resilient_planner planning time and FHPE time per decision (5 robots).
     Planners,
-    /// One v2dn training on MUSEUM, 5 robots.
+    /// One paper-scale training of every learner on MUSEUM, 5 robots, and the projected tables cost.
     Training,
     /// Everything.
     All,

@@ -1,19 +1,77 @@
-//! Learner training speed: one training per learner on MUSEUM, 5 robots,
-//! pre-deployment 0.2 (`rmures bench --what training`), forward and backward
-//! passes included, and the projected cost of the learners' half of Tables
-//! II and III.
+//! Learner training speed: one paper-scale training per learner on MUSEUM,
+//! 5 robots, pre-deployment 0.2 (`rmures bench --what training`), forward
+//! and backward passes included, its peak memory, and the projected cost of
+//! the learners' half of Tables II and III.
 
 use super::museum_scenario;
+use crate::algo::learners::categorical::{CategoricalTrainer, Kind};
 use crate::algo::learners::ce_pg::{CePgParams, PgTrainer};
+use crate::algo::learners::drl_searcher::{DrlSearcherKind, DrlSearcherParams};
 use crate::algo::learners::msac_searcher::{MsacParams, SacTrainer};
+use crate::algo::learners::pd_fac::{PdFacKind, PdFacParams};
+use crate::algo::learners::training::TrainingLog;
 use crate::algo::learners::vdn::{LearnerParams, Trainer};
 use crate::algo::PrepareContext;
-use crate::model::{ExecFailures, FailedRobots, FailureModel};
+use crate::model::{ExecFailures, FailedRobots, FailureModel, Scenario};
 use crate::nn::TeamMixer;
+use std::time::Instant;
+
+/// One learner's measured training.
+struct Measured {
+    name: &'static str,
+    note: String,
+    seconds: f64,
+    log: TrainingLog,
+    /// Trainings the learners' half of Tables II + III needs (3 seeds).
+    trainings: u64,
+}
+
+/// Tables II + III: 2 graphs x 3 team sizes x (3 pre-deployment + 3
+/// per-step + 3 schedule cells) x 3 seeds.
+const CELLS_X_SEEDS: u64 = 2 * 3 * 9 * 3;
+/// A learner trained without failures trains once per graph, team and seed.
+const SHARED_TRAININGS: u64 = 2 * 3 * 3;
+
+fn time(
+    name: &'static str,
+    note: String,
+    trainings: u64,
+    train: impl FnOnce() -> TrainingLog,
+) -> Measured {
+    let t0 = Instant::now();
+    let log = train();
+    Measured {
+        name,
+        note,
+        seconds: t0.elapsed().as_secs_f64(),
+        log,
+        trainings,
+    }
+}
+
+fn categorical<K: Kind>(
+    s: &Scenario,
+    p: &crate::algo::learners::categorical::CategoricalParams<K>,
+    ctx: &PrepareContext,
+) -> TrainingLog {
+    let c = p.config();
+    CategoricalTrainer::new(s, &c, ctx, 0).train().log
+}
+
+/// The peak resident memory of this process so far (`VmHWM`), in MiB, where
+/// the system reports it.
+pub fn peak_rss_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024.0)
+}
 
 /// Training throughput on MUSEUM (5 robots at depot 1, pre-deployment
-/// `rho = 0.2`, paper target protocol): trains v2dn for `epochs` epochs and
-/// reports the wall time and robot-steps per second (including backward).
+/// `rho = 0.2`, paper target protocol): trains every learner for `epochs`
+/// epochs at its defaults and reports the wall time, robot-steps per second
+/// (including backward) and final training metric of each, then the
+/// projected time of the learners' Tables II + III.
 pub fn report(epochs: u64) -> anyhow::Result<String> {
     let failure = FailureModel {
         predeployment: vec![0.2; 5],
@@ -21,59 +79,96 @@ pub fn report(epochs: u64) -> anyhow::Result<String> {
         failed_robots: FailedRobots::Withdraw,
     };
     let s = museum_scenario(5, failure)?;
-    let params = LearnerParams {
-        epochs,
-        ..LearnerParams::default()
-    };
     let ctx = PrepareContext {
         seed: 1,
         ..Default::default()
     };
-    let t0 = std::time::Instant::now();
-    let mut tr = Trainer::new(
-        &s,
-        &params,
-        TeamMixer::LogSumExp { temperature: 1.0 },
-        true,
-        &ctx,
-    );
-    let log = tr.train();
-    let secs = t0.elapsed().as_secs_f64();
-    let steps = log.total_robot_steps();
-    let mut out = format!(
-        "v2dn training, MUSEUM, 5 robots, pre-deployment 0.2, hidden {}, {epochs} epochs: {secs:.2} s, {steps} robot-steps, {:.3e} robot-steps/s (one core, forward + backward), final mean squared TD error {:.3}\n",
-        params.hidden,
-        steps as f64 / secs,
-        log.tail_means().metric
-    );
+    let v = LearnerParams {
+        epochs,
+        ..LearnerParams::default()
+    };
     let pg = CePgParams {
         epochs,
         ..CePgParams::default()
     };
-    let t0 = std::time::Instant::now();
-    let mut tr = PgTrainer::new(&s, &pg, &ctx);
-    let log = tr.train();
-    let secs = t0.elapsed().as_secs_f64();
-    let steps = log.total_robot_steps();
-    out += &format!(
-        "ce_pg training, same cell, {epochs} epochs: {secs:.2} s, {steps} robot-steps, {:.3e} robot-steps/s, final mean policy entropy {:.3}\n",
-        steps as f64 / secs,
-        log.tail_means().metric
-    );
     let sac = MsacParams {
         epochs,
         ..MsacParams::default()
     };
-    let t0 = std::time::Instant::now();
-    let mut tr = SacTrainer::new(&s, &sac, &ctx);
-    let log = tr.train();
-    let secs = t0.elapsed().as_secs_f64();
-    let steps = log.total_robot_steps();
-    out += &format!(
-        "msac_searcher training, same cell, {epochs} epochs (batch {}): {secs:.2} s, {steps} robot-steps, {:.3e} robot-steps/s, final mean squared TD error {:.3}\n",
-        sac.batch,
-        steps as f64 / secs,
-        log.tail_means().metric
+    let pd = PdFacParams {
+        epochs,
+        ..PdFacParams::default()
+    };
+    let drl = DrlSearcherParams {
+        epochs,
+        ..DrlSearcherParams::default()
+    };
+    let mixer = |lse| {
+        if lse {
+            TeamMixer::LogSumExp { temperature: 1.0 }
+        } else {
+            TeamMixer::Sum
+        }
+    };
+    let runs = vec![
+        time("v2dn", format!("hidden {}", v.hidden), CELLS_X_SEEDS, || {
+            Trainer::new(&s, &v, mixer(true), true, &ctx).train()
+        }),
+        time("vdn", "trained per cell".into(), CELLS_X_SEEDS, || {
+            Trainer::new(&s, &v, mixer(false), false, &ctx).train()
+        }),
+        time("ce_pg", String::new(), SHARED_TRAININGS, || {
+            PgTrainer::new(&s, &pg, &ctx).train()
+        }),
+        time(
+            "msac_searcher",
+            format!("batch {}", sac.batch),
+            SHARED_TRAININGS,
+            || SacTrainer::new(&s, &sac, &ctx).train(),
+        ),
+        time(
+            PdFacKind::NAME,
+            format!("{} atoms, batch {}", pd.atoms, pd.batch),
+            SHARED_TRAININGS,
+            || categorical(&s, &pd, &ctx),
+        ),
+        time(
+            DrlSearcherKind::NAME,
+            format!("{} atoms, batch {}", drl.atoms, drl.batch),
+            SHARED_TRAININGS,
+            || categorical(&s, &drl, &ctx),
+        ),
+    ];
+    let mut out = format!(
+        "learner training, MUSEUM, 5 robots, pre-deployment 0.2, {epochs} epochs, one core (forward + backward)\n\
+         {:<14} {:>9} {:>12} {:>14} {:>16}  {}\n",
+        "learner", "seconds", "robot-steps", "robot-steps/s", "final metric", "notes"
     );
+    let mut projected = 0.0;
+    for m in &runs {
+        let steps = m.log.total_robot_steps();
+        out += &format!(
+            "{:<14} {:>9.2} {:>12} {:>14.3e} {:>16.3}  {} = {:.3}{}{}\n",
+            m.name,
+            m.seconds,
+            steps,
+            steps as f64 / m.seconds,
+            m.log.tail_means().metric,
+            m.log.metric_name,
+            m.log.tail_means().metric,
+            if m.note.is_empty() { "" } else { "; " },
+            m.note
+        );
+        projected += m.seconds * m.trainings as f64;
+    }
+    out += &format!(
+        "projected learners' half of Tables II + III (both readings, 3 seeds; v2dn and vdn train per cell: {CELLS_X_SEEDS} trainings each, \
+         the others once per graph, team and seed: {SHARED_TRAININGS}), at this cell's N = 5 cost: {:.0} CPU-min, {:.0} min on 2 cores\n",
+        projected / 60.0,
+        projected / 120.0
+    );
+    if let Some(mib) = peak_rss_mib() {
+        out += &format!("peak resident memory of these trainings: {mib:.0} MiB\n");
+    }
     Ok(out)
 }

@@ -584,8 +584,9 @@ pub struct CategoricalParams<K: Kind> {
     pub curve_every: u64,
     /// Write the trained networks as an artifact (`weights.json`).
     pub save_weights: bool,
+    /// Which learner (no YAML key).
     #[serde(skip)]
-    kind: std::marker::PhantomData<K>,
+    pub kind: std::marker::PhantomData<K>,
 }
 
 impl<K: Kind> Default for CategoricalParams<K> {

@@ -136,12 +136,20 @@ impl Algorithm for CePg {
     }
     fn prepare(&self, s: &Scenario, ctx: &PrepareContext) -> anyhow::Result<Prepared> {
         let p = &self.0;
-        let mut tr = PgTrainer::new(s, p, ctx);
-        let log = tr.train();
+        let model = ctx.trained(self.name(), s, p, !p.train_failures, |key| {
+            let ctx = PrepareContext {
+                cell_key: key,
+                ..ctx.clone()
+            };
+            let mut tr = PgTrainer::new(s, p, &ctx);
+            let log = tr.train();
+            (tr.encoder, tr.nets, log)
+        });
+        let (encoder, nets, log) = (*model).clone();
         TrainedPolicies {
             name: self.name(),
-            encoder: tr.encoder,
-            nets: tr.nets,
+            encoder,
+            nets,
             log,
             epochs: p.epochs,
             train_failures: p.train_failures,

@@ -134,12 +134,20 @@ impl Algorithm for MsacSearcher {
     }
     fn prepare(&self, s: &Scenario, ctx: &PrepareContext) -> anyhow::Result<Prepared> {
         let p = &self.0;
-        let mut tr = SacTrainer::new(s, p, ctx);
-        let log = tr.train();
+        let model = ctx.trained(self.name(), s, p, !p.train_failures, |key| {
+            let ctx = PrepareContext {
+                cell_key: key,
+                ..ctx.clone()
+            };
+            let mut tr = SacTrainer::new(s, p, &ctx);
+            let log = tr.train();
+            (tr.encoder, tr.actors, log)
+        });
+        let (encoder, nets, log) = (*model).clone();
         TrainedPolicies {
             name: self.name(),
-            encoder: tr.encoder,
-            nets: tr.actors,
+            encoder,
+            nets,
             log,
             epochs: p.epochs,
             train_failures: p.train_failures,
