@@ -21,6 +21,8 @@ struct Measured {
     name: &'static str,
     note: String,
     seconds: f64,
+    /// This thread's CPU seconds, where the system reports them.
+    cpu_seconds: Option<f64>,
     log: TrainingLog,
     /// Trainings the learners' half of Tables II + III needs (3 seeds).
     trainings: u64,
@@ -39,11 +41,13 @@ fn time(
     train: impl FnOnce() -> TrainingLog,
 ) -> Measured {
     let t0 = Instant::now();
+    let c0 = thread_cpu_seconds();
     let log = train();
     Measured {
         name,
         note,
         seconds: t0.elapsed().as_secs_f64(),
+        cpu_seconds: c0.zip(thread_cpu_seconds()).map(|(a, b)| b - a),
         log,
         trainings,
     }
@@ -58,6 +62,18 @@ fn categorical<K: Kind>(
     CategoricalTrainer::new(s, &c, ctx, 0).train().log
 }
 
+/// This thread's user + system CPU time in seconds (Linux
+/// `/proc/thread-self/stat`, clock ticks of 1/100 s), so that a busy
+/// machine does not inflate the figures; `None` elsewhere.
+pub fn thread_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
+    // the fields after the parenthesised command name; utime, stime are the 12th and 13th
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
 /// The peak resident memory of this process so far (`VmHWM`), in MiB, where
 /// the system reports it.
 pub fn peak_rss_mib() -> Option<f64> {
@@ -69,7 +85,7 @@ pub fn peak_rss_mib() -> Option<f64> {
 
 /// Training throughput on MUSEUM (5 robots at depot 1, pre-deployment
 /// `rho = 0.2`, paper target protocol): trains every learner for `epochs`
-/// epochs at its defaults and reports the wall time, robot-steps per second
+/// epochs at its defaults and reports the CPU and wall time, robot-steps per second
 /// (including backward) and final training metric of each, then the
 /// projected time of the learners' Tables II + III.
 pub fn report(epochs: u64) -> anyhow::Result<String> {
@@ -111,9 +127,12 @@ pub fn report(epochs: u64) -> anyhow::Result<String> {
         }
     };
     let runs = vec![
-        time("v2dn", format!("hidden {}", v.hidden), CELLS_X_SEEDS, || {
-            Trainer::new(&s, &v, mixer(true), true, &ctx).train()
-        }),
+        time(
+            "v2dn",
+            format!("hidden {}", v.hidden),
+            CELLS_X_SEEDS,
+            || Trainer::new(&s, &v, mixer(true), true, &ctx).train(),
+        ),
         time("vdn", "trained per cell".into(), CELLS_X_SEEDS, || {
             Trainer::new(&s, &v, mixer(false), false, &ctx).train()
         }),
@@ -141,31 +160,39 @@ pub fn report(epochs: u64) -> anyhow::Result<String> {
     ];
     let mut out = format!(
         "learner training, MUSEUM, 5 robots, pre-deployment 0.2, {epochs} epochs, one core (forward + backward)\n\
-         {:<14} {:>9} {:>12} {:>14} {:>16}  {}\n",
-        "learner", "seconds", "robot-steps", "robot-steps/s", "final metric", "notes"
+         {:<14} {:>8} {:>8} {:>12} {:>14} {:>12}  {}\n",
+        "learner", "CPU s", "wall s", "robot-steps", "robot-steps/s", "final metric", "notes"
     );
     let mut projected = 0.0;
     for m in &runs {
         let steps = m.log.total_robot_steps();
+        let secs = m.cpu_seconds.unwrap_or(m.seconds).max(1e-9);
         out += &format!(
-            "{:<14} {:>9.2} {:>12} {:>14.3e} {:>16.3}  {} = {:.3}{}{}\n",
+            "{:<14} {:>8} {:>8.2} {:>12} {:>14.3e} {:>12.3}  {}{}{}\n",
             m.name,
+            m.cpu_seconds.map_or("-".into(), |c| format!("{c:.2}")),
             m.seconds,
             steps,
-            steps as f64 / m.seconds,
+            steps as f64 / secs,
             m.log.tail_means().metric,
             m.log.metric_name,
-            m.log.tail_means().metric,
             if m.note.is_empty() { "" } else { "; " },
             m.note
         );
-        projected += m.seconds * m.trainings as f64;
+        projected += secs * m.trainings as f64;
     }
+    let scale = 30_000.0 / epochs.max(1) as f64;
     out += &format!(
-        "projected learners' half of Tables II + III (both readings, 3 seeds; v2dn and vdn train per cell: {CELLS_X_SEEDS} trainings each, \
-         the others once per graph, team and seed: {SHARED_TRAININGS}), at this cell's N = 5 cost: {:.0} CPU-min, {:.0} min on 2 cores\n",
-        projected / 60.0,
-        projected / 120.0
+        "projected learners' half of Tables II + III at paper scale (30000 epochs{}; both readings, 3 seeds; \
+         v2dn and vdn train per cell: {CELLS_X_SEEDS} trainings each, the others once per graph, team and seed: \
+         {SHARED_TRAININGS}), every training at this N = 5 cell's cost: {:.0} CPU-min, {:.0} min on 2 cores\n",
+        if epochs == 30_000 {
+            String::new()
+        } else {
+            format!(", scaled linearly from {epochs}")
+        },
+        projected * scale / 60.0,
+        projected * scale / 120.0
     );
     if let Some(mib) = peak_rss_mib() {
         out += &format!("peak resident memory of these trainings: {mib:.0} MiB\n");
