@@ -51,6 +51,10 @@ sweep:
       dispersion: 50.0
   - msac_searcher:
       epochs: 30000
+  - pd_fac:
+      epochs: 30000
+  - drl_searcher:
+      epochs: 30000
   failure.in_execution:
   - 0.1
   - 0.2

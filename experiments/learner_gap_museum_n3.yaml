@@ -1,0 +1,38 @@
+# How far is each learner's greedy policy from the planners on the
+# failure-free MUSEUM N = 3 cell (resilient_planner: exact RS about 0.147),
+# and does training longer (90000 epochs instead of 30000) or with Adam
+# (learning rate 1e-3, the authors' code's optimiser) close the gap? If a
+# variant closes it, the paper-scale figure is the budget's limit, not the
+# method's. Every learner at its defaults otherwise (docs/yaml.md); one seed.
+#   cargo run --release -- run experiments/learner_gap_museum_n3.yaml --out docs/results/learners/learner_gap_museum_n3
+name: learner_gap_museum_n3
+seed: 1
+graph: museum
+robots: {count: 3}
+target: {motion: random_walk, start: uniform_excluding_depot_neighbourhood}
+failure: {predeployment: 0.0, in_execution: 0.0, failed_robots: withdraw}
+capture: node
+horizon: 2n
+algorithm: resilient_planner
+evaluation: {runs: 1000}
+sweep:
+  algorithm:
+    - resilient_planner
+    - {v2dn: {epochs: 30000}}
+    - {v2dn: {epochs: 90000}}
+    - {v2dn: {epochs: 30000, optimizer: adam, learning_rate: 0.001}}
+    - {vdn: {epochs: 30000}}
+    - {vdn: {epochs: 90000}}
+    - {vdn: {epochs: 30000, optimizer: adam, learning_rate: 0.001}}
+    - {ce_pg: {epochs: 30000}}
+    - {ce_pg: {epochs: 90000}}
+    - {ce_pg: {epochs: 30000, optimizer: adam, learning_rate: 0.001}}
+    - {msac_searcher: {epochs: 30000}}
+    - {msac_searcher: {epochs: 90000}}
+    - {msac_searcher: {epochs: 30000, optimizer: adam, learning_rate: 0.001}}
+    - {pd_fac: {epochs: 30000}}
+    - {pd_fac: {epochs: 90000}}
+    - {pd_fac: {epochs: 30000, optimizer: adam, learning_rate: 0.001}}
+    - {drl_searcher: {epochs: 30000}}
+    - {drl_searcher: {epochs: 90000}}
+    - {drl_searcher: {epochs: 30000, optimizer: adam, learning_rate: 0.001}}
