@@ -14,8 +14,15 @@
 //! With `withdraw` there are at most `2^N` states, so a 5-robot MUSEUM plan
 //! costs `O(t_max 2^N (n + m))`: milliseconds. With `stationary_sensor` and
 //! in-execution failures a state also remembers where sensors stand, which
-//! can grow large; [`ExactLimits`] bounds it and the evaluator says so
-//! instead of running out of memory. For `K` independent targets the expected
+//! can grow large. [`ExactLimits`] bounds the memory (YAML
+//! `evaluation.memory_budget_mib`, default [`DEFAULT_MEMORY_BUDGET_MIB`]):
+//! before allocating anything the evaluator estimates its state count from
+//! the failure model (`2^k` alive sets for `k` robots that can fail, fewer
+//! under a schedule) and refuses with [`ExactError::OverBudget`] beyond the
+//! budget; states it cannot foresee (sensor positions) are counted as they
+//! are created and refused the same way. The runner then keeps the Monte
+//! Carlo figures alone and says why (`exact_skipped`), so a 64-robot plan
+//! never runs the machine out of memory. For `K` independent targets the expected
 //! number caught is `K` times one target's capture probability (each target's
 //! marginal is the single-target problem; captures do not interact).
 
@@ -42,31 +49,139 @@ pub struct ExactResult {
     pub peak_states: usize,
 }
 
+/// The default memory budget of exact evaluation and of the planners'
+/// tables, in MiB (YAML `evaluation.memory_budget_mib`): well under the
+/// memory of a laptop, and far above what every table of the paper needs
+/// (a 5-robot MUSEUM plan: 32 states of 70 numbers).
+pub const DEFAULT_MEMORY_BUDGET_MIB: u64 = 2048;
+
 /// Bounds on the exact evaluator's work.
 #[derive(Debug, Clone, Copy)]
 pub struct ExactLimits {
     /// Most failure states at once (each holds `n` numbers).
     pub max_states: usize,
+    /// Most bytes the failure states may take ([`DEFAULT_MEMORY_BUDGET_MIB`]).
+    pub memory_bytes: u64,
 }
 
 impl Default for ExactLimits {
     fn default() -> Self {
         ExactLimits {
             max_states: 1 << 18,
+            memory_bytes: DEFAULT_MEMORY_BUDGET_MIB << 20,
         }
+    }
+}
+
+impl ExactLimits {
+    /// The defaults with a memory budget of `mib` MiB.
+    pub fn with_memory_mib(mib: u64) -> Self {
+        ExactLimits {
+            memory_bytes: mib.saturating_mul(1 << 20),
+            ..Default::default()
+        }
+    }
+
+    /// Bytes one failure state of `s` takes: its `n` numbers, its key
+    /// (alive set and, with sensors, a node bit set) twice (list and
+    /// index), and the hash table's overhead.
+    pub fn state_bytes(s: &Scenario) -> u64 {
+        let words = if s.failure.sensors() {
+            s.num_nodes().div_ceil(64)
+        } else {
+            0
+        };
+        (s.num_nodes() * 8 + 2 * (32 + 8 * words) + 48) as u64
+    }
+
+    /// Most states `s` may carry: `max_states`, or fewer if the memory
+    /// budget runs out first.
+    pub fn states_for(&self, s: &Scenario) -> usize {
+        let by_memory = self.memory_bytes / Self::state_bytes(s);
+        (by_memory.min(self.max_states as u64)) as usize
+    }
+}
+
+/// How many failure states the recursion of fixed paths in `s` carries at
+/// most, estimated from the failure model before anything is allocated:
+/// `2^k` alive sets for the `k` robots that can fail (a robot certain to
+/// be out before deployment is one state), at most `N - L` robots lost to a
+/// schedule of `L` steps. With stationary sensors and in-execution
+/// failures the sensors' nodes are more state than this counts; those are
+/// counted as they are created ([`ExactError::OverBudget`] either way).
+pub fn estimated_states(s: &Scenario) -> f64 {
+    let nr = s.num_robots();
+    let exec: Vec<f64> = match &s.failure.in_execution {
+        ExecFailures::PerStep(p) => p.clone(),
+        ExecFailures::Schedule(_) => vec![0.0; nr],
+    };
+    let uncertain = (0..nr)
+        .filter(|&i| {
+            let q = s.failure.predeployment[i];
+            (q > 0.0 && q < 1.0) || exec[i] > 0.0
+        })
+        .count();
+    let mut states = 2f64.powi(uncertain as i32);
+    if let ExecFailures::Schedule(steps) = &s.failure.in_execution {
+        let l = steps
+            .iter()
+            .filter(|&&t| t >= 1 && t <= s.t_max)
+            .collect::<std::collections::BTreeSet<_>>()
+            .len()
+            .min(nr);
+        // subsets of every size down to N - L
+        let mut subsets = 0f64;
+        let mut c = 1f64;
+        for j in 0..=l {
+            subsets += c;
+            c = c * (nr - j) as f64 / (j + 1) as f64;
+        }
+        states = (states * subsets).min(2f64.powi(nr as i32));
+    }
+    states
+}
+
+/// [`ExactError::OverBudget`] if `states` states of `s` do not fit `limits`.
+pub fn check_budget(s: &Scenario, states: f64, limits: &ExactLimits) -> Result<(), ExactError> {
+    let most = limits.states_for(s);
+    if states > most as f64 {
+        return Err(over_budget(s, states, limits, most));
+    }
+    Ok(())
+}
+
+fn over_budget(s: &Scenario, states: f64, limits: &ExactLimits, most: usize) -> ExactError {
+    ExactError::OverBudget {
+        states,
+        gib: states * ExactLimits::state_bytes(s) as f64 / (1u64 << 30) as f64,
+        budget_mib: limits.memory_bytes >> 20,
+        most,
     }
 }
 
 /// Why an exact evaluation was not done.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ExactError {
-    /// The state space outgrew the limit.
-    #[error("exact evaluation needs more than {limit} failure states at step {t} (stationary sensors remember where each failed robot stands); set `evaluation.exact: false` to use Monte Carlo only")]
-    TooManyStates {
-        /// The limit.
+    /// The state space would outgrow the memory budget (estimated before
+    /// allocating, or counted as states are created).
+    #[error("exact evaluation would carry {states:.3e} failure states (about {gib:.3} GiB), more than the {most} that `evaluation.memory_budget_mib: {budget_mib}` allows; skipped, the Monte Carlo figures stand alone")]
+    OverBudget {
+        /// The states needed (an estimate, or a count so far).
+        states: f64,
+        /// Their memory in GiB.
+        gib: f64,
+        /// The budget in MiB.
+        budget_mib: u64,
+        /// The most states the budget allows.
+        most: usize,
+    },
+    /// A closed-loop policy has too many failure histories to roll out.
+    #[error("exact evaluation of a closed-loop policy rolls out one episode per failure history: {rollouts:.3e} of them, more than {limit}; skipped, the Monte Carlo figures stand alone")]
+    TooManyRollouts {
+        /// The histories (at least this many).
+        rollouts: f64,
+        /// The most rolled out.
         limit: usize,
-        /// The step at which it was exceeded.
-        t: u32,
     },
     /// Paths do not match the scenario.
     #[error("{0}")]
@@ -93,21 +208,31 @@ struct States {
     index: HashMap<Key, usize>,
     n: usize,
     words: usize,
+    /// Most states: creating one more is [`Full`].
+    limit: usize,
 }
 
+/// A [`States`] reached its limit: the evaluation stops before allocating more.
+#[derive(Debug)]
+struct Full;
+
 impl States {
-    fn new(n: usize, sensors: bool) -> Self {
+    fn new(n: usize, sensors: bool, limit: usize) -> Self {
         States {
             list: Vec::new(),
             index: HashMap::new(),
             n,
             words: if sensors { n.div_ceil(64) } else { 0 },
+            limit,
         }
     }
 
-    fn slot(&mut self, key: Key) -> usize {
+    fn slot(&mut self, key: Key) -> Result<usize, Full> {
         if let Some(&i) = self.index.get(&key) {
-            return i;
+            return Ok(i);
+        }
+        if self.list.len() >= self.limit {
+            return Err(Full);
         }
         let i = self.list.len();
         self.index.insert(key.clone(), i);
@@ -115,7 +240,7 @@ impl States {
             key,
             mass: vec![0.0; self.n],
         });
-        i
+        Ok(i)
     }
 
     /// The key of state `i` after robot `r` at node `at` fails.
@@ -129,9 +254,9 @@ impl States {
     }
 
     /// Moves `frac` of state `i`'s mass to the state where robot `r` (at `at`) has failed.
-    fn split(&mut self, i: usize, r: usize, at: NodeId, frac: f64, keep: f64) {
+    fn split(&mut self, i: usize, r: usize, at: NodeId, frac: f64, keep: f64) -> Result<(), Full> {
         let key = self.failed_key(i, r, at);
-        let j = self.slot(key);
+        let j = self.slot(key)?;
         debug_assert_ne!(i, j);
         let (a, b) = if i < j {
             let (x, y) = self.list.split_at_mut(j);
@@ -144,6 +269,7 @@ impl States {
             *dst += *src * frac;
             *src *= keep;
         }
+        Ok(())
     }
 
     /// Drops the states without mass (robots certain to fail before
@@ -156,16 +282,6 @@ impl States {
             .enumerate()
             .map(|(i, s)| (s.key.clone(), i))
             .collect();
-    }
-
-    fn check(&self, limits: &ExactLimits, t: u32) -> Result<(), ExactError> {
-        if self.list.len() > limits.max_states {
-            return Err(ExactError::TooManyStates {
-                limit: limits.max_states,
-                t,
-            });
-        }
-        Ok(())
     }
 }
 
@@ -215,11 +331,16 @@ fn evaluate_forced(
     victims: Option<&[(u32, usize)]>,
 ) -> Result<ExactResult, ExactError> {
     check_paths(s, paths)?;
+    // nothing is allocated before the state count is known to fit
+    check_budget(s, estimated_states(s), limits)?;
+    let most = limits.states_for(s);
+    // a state the estimate did not foresee (sensor positions) stops it too
+    let full = |st: &States| over_budget(s, (st.list.len() + 1) as f64, limits, most);
     let paths = PathTable(paths);
     let t_max = s.t_max;
     let mut by_step = vec![0.0; t_max as usize + 1];
-    let mut st = deployed_states(s, paths);
-    st.check(limits, 0)?;
+    let mut st = States::new(s.num_nodes(), s.failure.sensors(), most);
+    deployed_states(s, paths, &mut st).map_err(|Full| full(&st))?;
     by_step[0] = capture_step(&mut st, |r| paths.at(r, 0));
 
     let exec_p: Vec<f64> = match &s.failure.in_execution {
@@ -236,11 +357,11 @@ fn evaluate_forced(
     };
     for t in 1..=t_max {
         // 1. in-execution failures (robots stand at p_{t-1})
-        independent_failures(&mut st, &exec_p, paths, t);
+        independent_failures(&mut st, &exec_p, paths, t).map_err(|Full| full(&st))?;
         if schedule.contains(&t) {
-            st = scheduled_failure(st, s.failure.sensors(), paths, t, victims);
+            st = scheduled_failure(st, s.failure.sensors(), paths, t, victims)
+                .map_err(|Full| over_budget(s, (most + 1) as f64, limits, most))?;
         }
-        st.check(limits, t)?;
         // 2. target moves, 3. robots move, 4. capture
         by_step[t as usize] = move_and_capture(s, &mut st, paths, t, &mut scratch);
     }
@@ -273,39 +394,44 @@ fn check_paths(s: &Scenario, paths: &[Vec<NodeId>]) -> Result<(), ExactError> {
 
 /// `t = 0`: the target's start distribution, split over the alive sets that
 /// pre-deployment failures leave (sensors on their start nodes).
-fn deployed_states(s: &Scenario, paths: PathTable<'_>) -> States {
+fn deployed_states(s: &Scenario, paths: PathTable<'_>, st: &mut States) -> Result<(), Full> {
     let nr = s.num_robots();
-    let mut st = States::new(s.num_nodes(), s.failure.sensors());
     let all: u64 = if nr == 64 { u64::MAX } else { (1u64 << nr) - 1 };
     let first = st.slot(Key {
         alive: all,
         sensors: vec![0; st.words],
-    });
+    })?;
     st.list[first].mass.copy_from_slice(&s.target.start);
     for (r, &p) in s.failure.predeployment.iter().enumerate() {
         if p > 0.0 {
             for i in 0..st.list.len() {
                 if st.list[i].key.alive >> r & 1 == 1 {
-                    st.split(i, r, paths.at(r, 0), p, 1.0 - p);
+                    st.split(i, r, paths.at(r, 0), p, 1.0 - p)?;
                 }
             }
         }
     }
     st.prune();
-    st
+    Ok(())
 }
 
 /// Step 1, independent failures: each functioning robot `r` fails with `exec_p[r]`.
-fn independent_failures(st: &mut States, exec_p: &[f64], paths: PathTable<'_>, t: u32) {
+fn independent_failures(
+    st: &mut States,
+    exec_p: &[f64],
+    paths: PathTable<'_>,
+    t: u32,
+) -> Result<(), Full> {
     for (r, &p) in exec_p.iter().enumerate() {
         if p > 0.0 {
             for i in 0..st.list.len() {
                 if st.list[i].key.alive >> r & 1 == 1 {
-                    st.split(i, r, paths.at(r, t - 1), p, 1.0 - p);
+                    st.split(i, r, paths.at(r, t - 1), p, 1.0 - p)?;
                 }
             }
         }
     }
+    Ok(())
 }
 
 /// Step 1, a schedule step: each alive set moves to each of its one-smaller
@@ -316,12 +442,12 @@ fn scheduled_failure(
     paths: PathTable<'_>,
     t: u32,
     victims: Option<&[(u32, usize)]>,
-) -> States {
-    let mut st = States::new(old.n, sensors);
+) -> Result<States, Full> {
+    let mut st = States::new(old.n, sensors, old.limit);
     for state in old.list {
         let k = state.key.alive.count_ones();
         if k == 0 {
-            let j = st.slot(state.key);
+            let j = st.slot(state.key)?;
             add(&mut st.list[j].mass, &state.mass, 1.0);
             continue;
         }
@@ -330,7 +456,7 @@ fn scheduled_failure(
             // the given victim, if it still functions in this state
             Some(Some(r)) if state.key.alive >> r & 1 == 1 => (1.0, 1u64 << r),
             Some(_) => {
-                let j = st.slot(state.key);
+                let j = st.slot(state.key)?;
                 add(&mut st.list[j].mass, &state.mass, 1.0);
                 continue;
             }
@@ -345,11 +471,11 @@ fn scheduled_failure(
                 let v = paths.at(r, t - 1);
                 key.sensors[v / 64] |= 1u64 << (v % 64);
             }
-            let j = st.slot(key);
+            let j = st.slot(key)?;
             add(&mut st.list[j].mass, &state.mass, w);
         }
     }
-    st
+    Ok(st)
 }
 
 /// Steps 2-4 of time `t` for every state: the target moves (by the model's
@@ -475,8 +601,22 @@ fn capture_step(st: &mut States, mut pos: impl FnMut(usize) -> NodeId) -> f64 {
 /// Most robots for which alive sets are enumerated.
 pub const MAX_ENUMERATED_ROBOTS: usize = 16;
 
-/// Most failure histories [`evaluate_controller`] rolls out.
-pub const MAX_HISTORIES: usize = 1 << 20;
+/// Most failure histories [`evaluate_controller`] rolls out (each is one
+/// episode of planner decisions: 2^14 covers every alive set of 14 robots,
+/// and every schedule history of the paper's tables, at most 3,840).
+pub const MAX_HISTORIES: usize = 1 << 14;
+
+impl ExactError {
+    /// True if the evaluation was refused for its size (memory budget or
+    /// rollouts), not for the policy or the failure model: the runner then
+    /// keeps the Monte Carlo figures even under `evaluation.exact: true`.
+    pub fn is_out_of_reach(&self) -> bool {
+        matches!(
+            self,
+            ExactError::OverBudget { .. } | ExactError::TooManyRollouts { .. }
+        )
+    }
+}
 
 /// One failure history: the alive set after deployment, its probability,
 /// and the `(step, robot)` failures of the schedule.
@@ -598,8 +738,17 @@ pub fn evaluate_controller(
         }
     };
     let nr = s.num_robots();
-    if nr > MAX_ENUMERATED_ROBOTS {
-        return Err(ExactError::NotExact(format!("{nr} robots: exact evaluation of a closed-loop policy enumerates 2^N alive sets, N <= {MAX_ENUMERATED_ROBOTS}")));
+    let uncertain = s
+        .failure
+        .predeployment
+        .iter()
+        .filter(|&&q| q > 0.0 && q < 1.0)
+        .count();
+    if nr > MAX_ENUMERATED_ROBOTS || (1usize << uncertain.min(63)) > MAX_HISTORIES {
+        return Err(ExactError::TooManyRollouts {
+            rollouts: 2f64.powi(uncertain as i32),
+            limit: MAX_HISTORIES,
+        });
     }
     let mut total = ExactResult {
         mean_capture_time: 0.0,
@@ -626,10 +775,24 @@ pub fn evaluate_controller(
             schedule_histories(alive, p, &schedule, &mut Vec::new(), &mut histories);
         }
         if histories.len() > MAX_HISTORIES {
-            return Err(ExactError::NotExact(format!(
-                "more than {MAX_HISTORIES} failure histories to roll out"
-            )));
+            return Err(ExactError::TooManyRollouts {
+                rollouts: histories.len() as f64,
+                limit: MAX_HISTORIES,
+            });
         }
+    }
+    // each rollout keeps its capture figures and fills a planner's memo
+    // with one decision per step: refuse before rolling out if that
+    // outgrows the budget
+    let per_rollout = (s.t_max as u64 + 1) * (8 + 8 * nr as u64 + 96);
+    let need = histories.len() as u64 * per_rollout;
+    if need > limits.memory_bytes {
+        return Err(ExactError::OverBudget {
+            states: histories.len() as f64,
+            gib: need as f64 / (1u64 << 30) as f64,
+            budget_mib: limits.memory_bytes >> 20,
+            most: (limits.memory_bytes / per_rollout) as usize,
+        });
     }
     // histories are rolled out in parallel (a planner's decisions dominate)
     // and summed in their fixed order, so the sum is thread-count independent

@@ -254,6 +254,11 @@ enum Command {
         /// Worker threads [default: one per core].
         #[arg(long)]
         threads: Option<usize>,
+        /// Team sizes of `--what planners`' scale cells (MUSEUM up to 8,
+        /// the 10x10 grid up to 15, a 20x20 grid beyond; 64 takes minutes
+        /// per planner); empty for none.
+        #[arg(long, value_delimiter = ',', default_value = "5,15")]
+        planner_sizes: Vec<usize>,
     },
 }
 
@@ -586,6 +591,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             epochs,
             runs,
             threads,
+            planner_sizes,
         } => {
             if matches!(what, BenchWhat::Engine | BenchWhat::All) {
                 print!("{}", rmures::bench::engine::run(runs, threads)?);
@@ -593,6 +599,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             if matches!(what, BenchWhat::Planners | BenchWhat::All) {
                 println!();
                 print!("{}", rmures::bench::planners::report(5)?);
+                if !planner_sizes.is_empty() {
+                    println!();
+                    print!("{}", rmures::bench::planners::scale_report(&planner_sizes)?);
+                }
             }
             if matches!(what, BenchWhat::Training | BenchWhat::All) {
                 println!();

@@ -360,7 +360,7 @@ pub fn run_cell(
         &PrepareContext {
             seed: raw.seed,
             cell_key: cell.key,
-            planners: planners.clone(),
+            planners: planners.with_memory_budget(raw.evaluation.memory_budget_mib() << 20),
             progress: Some(&|done, total| obs.epochs_done(cell, done, total)),
         },
     )?;
@@ -426,7 +426,9 @@ pub fn evaluate_cell(
 }
 
 /// The exact figures of a policy, or why there are none (`evaluation.exact`:
-/// `false` skips, `true` makes a failure an error, unset skips with a reason).
+/// `false` skips, `true` makes a failure an error, unset skips with a
+/// reason; a policy too large for `evaluation.memory_budget_mib` or for the
+/// rollout limit is skipped with its reason either way).
 fn exact_figures(
     cell: &Cell,
     name: &str,
@@ -438,12 +440,22 @@ fn exact_figures(
     if wanted == Some(false) {
         return Ok((None, Some("evaluation.exact is false".to_string())));
     }
+    let limits = ExactLimits {
+        memory_bytes: cell.raw.evaluation.memory_budget_mib() << 20,
+        ..opts.exact_limits
+    };
     let attempt = match policy {
-        Policy::FixedPaths(paths) => exact::evaluate(s, paths, &opts.exact_limits),
-        Policy::Controller(f) => exact::evaluate_controller(s, f.as_ref(), &opts.exact_limits),
+        Policy::FixedPaths(paths) => exact::evaluate(s, paths, &limits),
+        Policy::Controller(f) => exact::evaluate_controller(s, f.as_ref(), &limits),
     };
     match attempt {
         Ok(e) => Ok((Some(e), None)),
+        // too large to evaluate exactly: never an error, even if asked for
+        // (the Monte Carlo figures stand), but said loudly
+        Err(e) if e.is_out_of_reach() => {
+            tracing::warn!(cell = cell.index, "{name}: {e}");
+            Ok((None, Some(format!("{name}: {e}"))))
+        }
         Err(e) if wanted.is_none() => Ok((None, Some(format!("{name}: {e}")))),
         Err(e) => anyhow::bail!("evaluation.exact is true, but {name}: {e}"),
     }

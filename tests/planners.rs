@@ -481,3 +481,258 @@ fn fhpe_under_a_schedule_is_exact() {
         c.mean_capture_time
     );
 }
+
+// ---- issue 14: memory budget and the scalable mode ----
+
+mod issue14 {
+    use super::*;
+    use rmures::algo::planners::sampled::Sampled;
+    use rmures::runner::{self, RunOptions};
+
+    fn run_yaml(yaml: &str) -> Vec<rmures::runner::CellResult> {
+        let exp = rmures::config::load_text("inline.yaml", yaml, ".".as_ref(), "inline", &[])
+            .unwrap_or_else(|e| panic!("{e}"));
+        runner::run(&exp, &RunOptions::default(), &())
+            .expect("run")
+            .cells
+    }
+
+    fn load_err(yaml: &str) -> String {
+        match rmures::config::load_text("inline.yaml", yaml, ".".as_ref(), "inline", &[]) {
+            Ok(_) => panic!("loaded:\n{yaml}"),
+            Err(e) => format!("{e}"),
+        }
+    }
+
+    fn json(c: &rmures::runner::CellResult) -> serde_json::Value {
+        serde_json::to_value(c).unwrap()
+    }
+
+    /// 12 robots, each out before deployment w.p. 0.1: 4,096 alive sets of
+    /// MUSEUM's 70 nodes (2.6 MB), more than a 1 MiB budget holds. Without
+    /// the guard the recursion would run and give an exact figure.
+    #[test]
+    fn issue14_a_tiny_budget_skips_exact_and_keeps_monte_carlo() {
+        let yaml = |budget: &str| {
+            format!(
+                "graph: museum\nrobots: {{count: 12}}\nfailure: {{predeployment: 0.1}}\n\
+                 horizon: 20\nalgorithm: random_walk\n\
+                 evaluation: {{runs: 50, exact: true{budget}}}\n"
+            )
+        };
+        // random_walk is stochastic: exact: true on it is an error, so use
+        // fixed paths (every robot stays) for the fixed-path recursion
+        let fixed = |budget: &str| {
+            yaml(budget).replace("algorithm: random_walk", "algorithm: {fixed_paths: {paths: [[1], [1], [1], [1], [1], [1], [1], [1], [1], [1], [1], [1]]}}")
+        };
+        let small = run_yaml(&fixed(", memory_budget_mib: 1"));
+        let j = json(&small[0]);
+        assert!(j["exact_resiliency_score"].is_null(), "{j}");
+        let why = j["exact_skipped"].as_str().expect("a reason");
+        assert!(why.contains("memory_budget_mib: 1"), "{why}");
+        assert!(why.contains("4.096e3"), "{why}");
+        assert!(j["resiliency_score"].as_f64().is_some(), "{j}");
+        // the default budget evaluates it, and Monte Carlo is the same
+        let big = run_yaml(&fixed(""));
+        let k = json(&big[0]);
+        assert!(k["exact_resiliency_score"].as_f64().is_some(), "{k}");
+        assert_eq!(j["resiliency_score"], k["resiliency_score"]);
+    }
+
+    /// The new user's case: 64 fixed paths on a 20x20 grid, `exact: true`,
+    /// in-execution failures (2^64 alive sets). Before the guard this grew to
+    /// 24 GiB and was killed; now it is refused before allocating and the
+    /// Monte Carlo figures stand.
+    #[test]
+    fn issue14_64_robots_on_a_20x20_grid_skip_exact_instead_of_running_out_of_memory() {
+        let paths: Vec<String> = (0..64)
+            .map(|i| format!("[1, 2, {}]", if i % 2 == 0 { 3 } else { 22 }))
+            .collect();
+        let yaml = format!(
+            "graph: {{grid: {{width: 20, height: 20}}}}\nrobots: {{count: 64}}\n\
+             failure: {{predeployment: 0.1, in_execution: 0.01}}\nhorizon: n\n\
+             algorithm: {{fixed_paths: {{paths: [{}]}}}}\n\
+             evaluation: {{runs: 20, exact: true}}\n",
+            paths.join(", ")
+        );
+        let c = run_yaml(&yaml);
+        let j = json(&c[0]);
+        assert!(j["exact_resiliency_score"].is_null(), "{j}");
+        let why = j["exact_skipped"].as_str().expect("a reason");
+        assert!(why.contains("1.845e19"), "{why}");
+        let rs = j["resiliency_score"].as_f64().expect("Monte Carlo RS");
+        assert!(rs > 0.0 && rs <= 1.0, "{rs}");
+    }
+
+    #[test]
+    fn issue14_the_budget_key_is_range_checked() {
+        let base = "graph: museum\nrobots: {count: 3}\nalgorithm: random_walk\n";
+        let e = load_err(&format!("{base}evaluation: {{memory_budget_mib: 0}}\n"));
+        assert!(
+            e.contains("evaluation.memory_budget_mib must be in 1..=1048576, got 0"),
+            "{e}"
+        );
+        let e = load_err(&format!(
+            "{base}evaluation: {{memory_budget_mib: 2000000}}\n"
+        ));
+        assert!(e.contains("got 2000000"), "{e}");
+    }
+
+    /// The estimate counts what the recursion carries (it is an upper
+    /// bound, and exact for independent failures).
+    #[test]
+    fn issue14_state_estimate_bounds_the_recursion() {
+        for seed in 0..60 {
+            let s = random_instance(seed);
+            let paths = padded(&s, s.starts.iter().map(|&v| vec![v]).collect());
+            let e = exact::evaluate(&s, &paths, &ExactLimits::default()).unwrap();
+            let est = exact::estimated_states(&s);
+            if !s.failure.sensors() || !s.failure.has_in_execution() {
+                assert!(
+                    e.peak_states as f64 <= est,
+                    "seed {seed}: {} states, estimate {est}",
+                    e.peak_states
+                );
+            }
+            // a budget one state short of the count refuses, never allocates more
+            let tight = ExactLimits {
+                max_states: e.peak_states - 1,
+                ..ExactLimits::default()
+            };
+            if e.peak_states > 1 {
+                let err = exact::evaluate(&s, &paths, &tight).unwrap_err();
+                assert!(err.is_out_of_reach(), "seed {seed}: {err}");
+            }
+        }
+    }
+
+    /// A bounded memo gives the same decisions as an unbounded one: it
+    /// only stops storing them.
+    #[test]
+    fn issue14_a_bounded_memo_changes_nothing_but_its_size() {
+        let s = load(
+            "graph: {grid: {width: 4, height: 4}}\nrobots: {count: 2}\n\
+             failure: {in_execution: 0.05}\nhorizon: 16\nalgorithm: fhpe\n",
+        );
+        let p = FhpeParams::default();
+        let free = Memoized::new(FhpePlanner::new(&s, &p));
+        let tight = Memoized::bounded(FhpePlanner::new(&s, &p), 5);
+        let policy = |m: Memoized<FhpePlanner>| rmures::policy::Policy::Controller(Box::new(m));
+        let (pf, pt) = (policy(free), policy(tight));
+        let a = rmures::montecarlo::evaluate(&s, &pf, 3, 9, 200, &|_| {}).unwrap();
+        let b = rmures::montecarlo::evaluate(&s, &pt, 3, 9, 200, &|_| {}).unwrap();
+        assert_eq!(format!("{a:?}"), format!("{b:?}"));
+        let stats = |p: &rmures::policy::Policy| match p {
+            rmures::policy::Policy::Controller(f) => f.stats().unwrap(),
+            _ => unreachable!(),
+        };
+        let (sf, st) = (stats(&pf), stats(&pt));
+        // the tight memo re-plans what it could not keep
+        assert!(
+            st["decisions_planned"].as_u64() > sf["decisions_planned"].as_u64(),
+            "{sf} vs {st}"
+        );
+    }
+
+    /// The scalable mode's objective is the exact `E[T]` averaged over
+    /// sampled failure histories: on random instances (every failure model,
+    /// motion, capture rule, sensors) it agrees with the exact recursion
+    /// within 5 standard errors.
+    #[test]
+    fn issue14_sampled_objective_agrees_with_exact() {
+        for seed in 0..60 {
+            let s = random_instance(seed);
+            let mut rng = stream(seed, 5, Purpose::Setup, 1);
+            let paths: Vec<Vec<NodeId>> = s
+                .starts
+                .iter()
+                .map(|&v| {
+                    let mut p = vec![v];
+                    for _ in 0..s.t_max {
+                        let nb = s.graph.closed_neighbourhood(*p.last().unwrap());
+                        p.push(nb[(rng.next_u64() % nb.len() as u64) as usize] as NodeId);
+                    }
+                    p
+                })
+                .collect();
+            let e = exact::evaluate(&s, &paths, &ExactLimits::default())
+                .unwrap()
+                .mean_capture_time;
+            let sm = Sampled::new(&s, 4000, seed, 1);
+            let v = sm.history_values(&paths);
+            let mean = v.iter().sum::<f64>() / v.len() as f64;
+            let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (v.len() - 1) as f64;
+            let se = (var / v.len() as f64).sqrt();
+            assert!(
+                (mean - e).abs() <= 5.0 * se + 1e-9,
+                "seed {seed}: sampled {mean} ± {se}, exact {e}"
+            );
+        }
+    }
+
+    /// With more than 8 robots, or tables over the budget, `mode: auto`
+    /// switches to sampled histories (and says so); `mode: exact` refuses.
+    #[test]
+    fn issue14_resilient_planner_switches_over_and_says_so() {
+        let yaml = |extra: &str, algo: &str| {
+            format!(
+                "graph: museum\nrobots: {{count: 4}}\nfailure: {{predeployment: 0.2}}\n\
+                 horizon: 60\nalgorithm: {algo}\nevaluation: {{runs: 50{extra}}}\n"
+            )
+        };
+        let exact_mode = run_yaml(&yaml("", "resilient_planner"));
+        let j = json(&exact_mode[0]);
+        assert_eq!(j["planner_objective"], "exact", "{j}");
+        // MUSEUM, N = 4, t_max 60: 16 x 70 x 8 x (3 x 61 + 7) bytes = 1.7 MB > 1 MiB
+        let tiny = run_yaml(&yaml(", memory_budget_mib: 1", "resilient_planner"));
+        let k = json(&tiny[0]);
+        let obj = k["planner_objective"].as_str().unwrap();
+        assert!(obj.starts_with("sampled"), "{k}");
+        // its plan is still evaluated exactly (16 states fit 1 MiB)
+        let rs_sampled = k["exact_resiliency_score"].as_f64().unwrap();
+        let rs_exact = j["exact_resiliency_score"].as_f64().unwrap();
+        assert!(rs_exact <= rs_sampled + 1e-12, "{rs_exact} vs {rs_sampled}");
+        assert!(rs_sampled < 0.9, "{rs_sampled}");
+        let exp = rmures::config::load_text(
+            "inline.yaml",
+            &yaml(
+                ", memory_budget_mib: 1",
+                "{resilient_planner: {mode: exact}}",
+            ),
+            ".".as_ref(),
+            "inline",
+            &[],
+        )
+        .unwrap();
+        let err = runner::run(&exp, &RunOptions::default(), &()).unwrap_err();
+        let msg = format!("{err:#}");
+        assert!(msg.contains("memory_budget_mib: 1"), "{msg}");
+        let e = load_err(
+            &yaml("", "{resilient_planner: {mode: exact}}").replace("count: 4", "count: 9"),
+        );
+        assert!(e.contains("mode") && e.contains("at most 8"), "{e}");
+    }
+
+    /// The scalable mode is deterministic and plans past 8 robots; its
+    /// plan beats the robots staying at the depot by far.
+    #[test]
+    fn issue14_sampled_mode_plans_twelve_robots_deterministically() {
+        let s = load(
+            "graph: {grid: {width: 6, height: 6}}\nrobots: {count: 12}\n\
+             failure: {predeployment: 0.2, in_execution: 0.01}\nhorizon: 36\nalgorithm: resilient_planner\n",
+        );
+        let (a, sa) = rmures::algo::planners::sampled::plan(&s, 16, 3, 1, 1, 2);
+        let (b, _) = rmures::algo::planners::sampled::plan(&s, 16, 3, 1, 1, 2);
+        assert_eq!(a, b);
+        let stay = padded(&s, s.starts.iter().map(|&v| vec![v]).collect());
+        let sm = Sampled::new(&s, 16, 1, 2);
+        assert!((sm.mean_capture_time(&a) - sa.planned).abs() < 1e-9);
+        assert!(
+            sa.planned < 0.5 * sm.mean_capture_time(&stay),
+            "{} vs staying {}",
+            sa.planned,
+            sm.mean_capture_time(&stay)
+        );
+        assert!(sa.planned <= sa.constructed);
+    }
+}

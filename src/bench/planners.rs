@@ -126,3 +126,122 @@ fn milp_report(s: &crate::model::Scenario, out: &mut String) {
         }
     }
 }
+
+/// Peak resident memory of this process since the last [`reset_peak`], in
+/// MiB (`VmHWM` of /proc/self/status; `None` off Linux).
+pub fn peak_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+/// Resets the peak [`peak_mib`] reports to the current resident size
+/// (writing 5 to /proc/self/clear_refs; a no-op where that is refused).
+pub fn reset_peak() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
+/// One scale cell: a graph, a team size, a failure model and the Monte
+/// Carlo episodes to score it with.
+struct ScaleCase {
+    name: &'static str,
+    graph: &'static str,
+    robots: usize,
+    failure: &'static str,
+    runs: u64,
+}
+
+/// The scale cells at team size `n`: MUSEUM for `n <= 8`, the paper's
+/// 10x10 grid up to 15 robots (Fig. 6), a 20x20 grid beyond; one
+/// pre-deployment and one in-execution cell each, `t_max = n` on grids.
+fn scale_cases(n: usize) -> Vec<ScaleCase> {
+    let (graph, runs) = match n {
+        0..=8 => ("museum", 200),
+        9..=15 => ("{grid: {width: 10, height: 10}}\nhorizon: n", 100),
+        _ => ("{grid: {width: 20, height: 20}}\nhorizon: n", 20),
+    };
+    vec![
+        ScaleCase {
+            name: "pre-deployment 0.2",
+            graph,
+            robots: n,
+            failure: "{predeployment: 0.2}",
+            runs,
+        },
+        ScaleCase {
+            name: "in-execution 0.01 per step",
+            graph,
+            robots: n,
+            failure: "{in_execution: 0.01}",
+            runs,
+        },
+    ]
+}
+
+/// Time per cell (prepare, exact evaluation, Monte Carlo) and peak memory of
+/// `fhpe`, `resilient_planner` and (with `--features milp`) `milp` with
+/// `replan_every = horizon` (theta = h) at each team size of `sizes`, run
+/// through the real loader and runner, one cell at a time. Exact figures
+/// where the memory budget allows, Monte Carlo otherwise.
+pub fn scale_report(sizes: &[usize]) -> anyhow::Result<String> {
+    use crate::algo::SharedPlanners;
+    use crate::runner::{self, RunOptions};
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "planner scale bench: one cell at a time, wall-clock seconds (all threads), peak resident MiB of the process during the cell"
+    );
+    let mut algos = vec!["fhpe", "resilient_planner"];
+    if crate::algo::planners::milp::AVAILABLE {
+        algos.push("{milp: {replan_every: 5, node_limit: 50}}");
+    }
+    for &n in sizes {
+        for case in scale_cases(n) {
+            let _ = writeln!(
+                out,
+                "\n[{} robots, {}, {}, {} Monte Carlo runs]",
+                case.robots,
+                case.graph.lines().next().unwrap_or(""),
+                case.name,
+                case.runs
+            );
+            for algo in &algos {
+                let yaml = format!(
+                    "name: scale\ngraph: {}\nrobots: {{count: {}}}\nfailure: {}\nalgorithm: {algo}\nevaluation: {{runs: {}}}\n",
+                    case.graph, case.robots, case.failure, case.runs
+                );
+                let exp = crate::config::load_text("bench.yaml", &yaml, ".".as_ref(), "bench", &[])
+                    .map_err(|e| anyhow::anyhow!("{e}"))?;
+                reset_peak();
+                let t = Instant::now();
+                let (res, timing, _) = runner::run_cell(
+                    &exp.cells[0],
+                    &RunOptions::default(),
+                    &(),
+                    &SharedPlanners::default(),
+                )?;
+                let secs = t.elapsed().as_secs_f64();
+                let j = serde_json::to_value(&res)?;
+                let exact = j["exact_resiliency_score"]
+                    .as_f64()
+                    .map_or_else(|| "skipped".to_string(), |x| format!("{x:.4}"));
+                let _ = writeln!(
+                    out,
+                    "  {:<18} {secs:8.1} s (prepare {:.1}, exact {:.1}, MC {:.1}); peak {} MiB; RS MC {:.4} ± {:.4}, exact {exact}",
+                    algo.split(':').next().unwrap_or(algo).trim_start_matches('{'),
+                    timing.prepare_seconds,
+                    timing.exact_seconds,
+                    timing.monte_carlo_seconds,
+                    peak_mib().map_or("?".into(), |m| format!("{m:.0}")),
+                    j["resiliency_score"].as_f64().unwrap_or(f64::NAN),
+                    j["ci95_half_width"].as_f64().unwrap_or(f64::NAN),
+                );
+                if let Some(why) = j["exact_skipped"].as_str() {
+                    let _ = writeln!(out, "    exact skipped: {why}");
+                }
+            }
+        }
+    }
+    Ok(out)
+}

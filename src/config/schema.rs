@@ -494,6 +494,31 @@ pub struct EvaluationSpec {
     /// it whenever the policy is deterministic.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub exact: Option<bool>,
+    /// Memory budget in MiB of exact evaluation and of the planners' tables
+    /// (default [`crate::exact::DEFAULT_MEMORY_BUDGET_MIB`]): beyond it exact
+    /// evaluation is skipped with a reason (`exact_skipped`) and a planner
+    /// switches to its cheaper mode or stops with a clear error.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "memory_budget"
+    )]
+    pub memory_budget_mib: Option<u64>,
+}
+
+impl EvaluationSpec {
+    /// The memory budget in MiB, the default if unset.
+    pub fn memory_budget_mib(&self) -> u64 {
+        self.memory_budget_mib
+            .unwrap_or(crate::exact::DEFAULT_MEMORY_BUDGET_MIB)
+    }
+}
+
+/// The largest `evaluation.memory_budget_mib`: 1 TiB.
+pub const MAX_MEMORY_BUDGET_MIB: u64 = 1 << 20;
+
+fn memory_budget<'de, D: Deserializer<'de>>(d: D) -> Result<Option<u64>, D::Error> {
+    bounded(d, "evaluation.memory_budget_mib", 1, MAX_MEMORY_BUDGET_MIB).map(Some)
 }
 
 fn default_runs() -> u64 {
@@ -509,6 +534,7 @@ impl Default for EvaluationSpec {
         EvaluationSpec {
             runs: default_runs(),
             exact: None,
+            memory_budget_mib: None,
         }
     }
 }

@@ -34,7 +34,8 @@
 //! rollout per alive set. Re-plans are memoised by history, so all episodes
 //! that see the same failures share them.
 
-use super::memo::{history_key, HistoryKey, HistoryPlanner, Memoized, OnceMap};
+use super::dense::MAX_DENSE_ROBOTS;
+use super::memo::{self, history_key, HistoryKey, HistoryPlanner, Memoized, OnceMap};
 use super::resilient::{self, ResilientPlanner, ResilientPlannerParams};
 use crate::algo::{Algorithm, ParamProblems, PrepareContext, Prepared};
 use crate::exact::{self, ExactLimits};
@@ -57,6 +58,12 @@ impl Algorithm for AdaptivePlannerAlgorithm {
     }
     fn check_scenario(&self, s: &Scenario, problems: &mut ParamProblems) {
         ResilientPlanner(self.0.clone()).check_scenario(s, problems);
+        problems.require(s.num_robots() <= MAX_DENSE_ROBOTS, "", || {
+            format!(
+                "re-plans with the exact planner (2^N alive sets); robots.count is {}, at most {MAX_DENSE_ROBOTS}",
+                s.num_robots()
+            )
+        });
         problems.require(
             s.failure.failed_robots == FailedRobots::Withdraw,
             "",
@@ -72,7 +79,16 @@ impl Algorithm for AdaptivePlannerAlgorithm {
             )
         });
     }
-    fn prepare(&self, s: &Scenario, _ctx: &PrepareContext) -> anyhow::Result<Prepared> {
+    fn prepare(&self, s: &Scenario, ctx: &PrepareContext) -> anyhow::Result<Prepared> {
+        let budget = ctx.planners.memory_bytes();
+        let tables = resilient::exact_table_bytes(s, self.0.window);
+        if tables > budget {
+            anyhow::bail!(
+                "adaptive_planner: its exact tables would take {:.2} GiB, more than `evaluation.memory_budget_mib: {}`",
+                tables as f64 / (1u64 << 30) as f64,
+                budget >> 20
+            );
+        }
         let planner = AdaptivePlanner::new(s, &self.0);
         let mut extras = serde_json::Map::new();
         extras.insert("initial_paths".into(), paths_to_json(s, &planner.initial));
@@ -83,7 +99,10 @@ impl Algorithm for AdaptivePlannerAlgorithm {
             );
         }
         Ok(Prepared {
-            policy: Policy::Controller(Box::new(Memoized::new(planner))),
+            policy: Policy::Controller(Box::new(Memoized::bounded(
+                planner,
+                (budget / memo::entry_bytes(s.num_robots())) as usize,
+            ))),
             extras,
             artifacts: Vec::new(),
             exact_stand_in: None,

@@ -74,8 +74,9 @@ impl Algorithm for Fhpe {
     fn prepare(&self, s: &Scenario, ctx: &PrepareContext) -> anyhow::Result<Prepared> {
         // failures are ignored, so cells differing only in them share decisions
         let key = memo::failure_blind_key("fhpe", s, &self.0);
-        let planner: Arc<Memoized<FhpePlanner>> =
-            ctx.planners.shared(key, || FhpePlanner::new(s, &self.0));
+        let planner: Arc<Memoized<FhpePlanner>> = ctx
+            .planners
+            .shared(key, s.num_robots(), || FhpePlanner::new(s, &self.0));
         let mut extras = serde_json::Map::new();
         extras.insert(
             "belief_motion".into(),

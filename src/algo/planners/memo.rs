@@ -9,6 +9,12 @@
 //! failure; every episode of one alive set under pre-deployment failures)
 //! plan once. The cache only stores what the planner would compute anyway,
 //! so results do not depend on which thread filled it.
+//!
+//! The cache is bounded by the run's memory budget
+//! (`evaluation.memory_budget_mib`, [`SharedPlanners::with_memory_budget`]):
+//! once its entries would take more, new decisions are computed and not
+//! stored (slower, never different), so a long Monte Carlo run of many
+//! distinct histories cannot run the machine out of memory.
 
 use crate::graph::NodeId;
 use crate::model::Scenario;
@@ -51,13 +57,29 @@ impl<K: std::hash::Hash + Eq, V: Clone> OnceMap<K, V> {
     /// The value of `key`, computed by `make` if nobody has; the flag says
     /// whether this call computed it.
     pub fn get_or_compute(&self, key: K, make: impl FnOnce() -> V) -> (V, bool) {
-        let slot = self
-            .map
-            .lock()
-            .expect("planner cache")
-            .entry(key)
-            .or_default()
-            .clone();
+        self.get_or_compute_within(key, usize::MAX, make)
+    }
+
+    /// [`OnceMap::get_or_compute`], storing a new key only while the map
+    /// holds fewer than `most` keys (beyond, `make` runs and its value is
+    /// returned unstored).
+    pub fn get_or_compute_within(
+        &self,
+        key: K,
+        most: usize,
+        make: impl FnOnce() -> V,
+    ) -> (V, bool) {
+        let slot = {
+            let mut map = self.map.lock().expect("planner cache");
+            match map.get(&key) {
+                Some(slot) => slot.clone(),
+                None if map.len() >= most => {
+                    drop(map);
+                    return (make(), true);
+                }
+                None => map.entry(key).or_default().clone(),
+            }
+        };
         let mut computed = false;
         let v = slot.get_or_init(|| {
             computed = true;
@@ -96,19 +118,36 @@ pub fn history_key(history: &[Vec<NodeId>]) -> HistoryKey {
 pub struct Memoized<P> {
     planner: P,
     cache: OnceMap<(u32, u64, u64), Arc<[NodeId]>>,
+    /// Most decisions stored (the memory budget over [`entry_bytes`]).
+    most: usize,
     plans: AtomicU64,
     hits: AtomicU64,
 }
 
+/// Bytes one memoised decision of `robots` robots takes: its nodes, its
+/// key and the map's and the shared slot's overhead.
+pub fn entry_bytes(robots: usize) -> u64 {
+    8 * robots as u64 + 112
+}
+
 impl<P: HistoryPlanner> Memoized<P> {
-    /// Wraps a planner.
+    /// Wraps a planner, with an unbounded cache.
     pub fn new(planner: P) -> Self {
+        Self::bounded(planner, usize::MAX)
+    }
+    /// Wraps a planner, storing at most `most` decisions.
+    pub fn bounded(planner: P, most: usize) -> Self {
         Memoized {
             planner,
             cache: OnceMap::new(),
+            most,
             plans: AtomicU64::new(0),
             hits: AtomicU64::new(0),
         }
+    }
+    /// Most decisions this memo stores.
+    pub fn capacity(&self) -> usize {
+        self.most
     }
     /// How many decisions were planned (cache misses) and reused (hits).
     pub fn counts(&self) -> (u64, u64) {
@@ -133,21 +172,56 @@ impl<P: HistoryPlanner> Memoized<P> {
 /// value is what the planner would compute anyway (except for a MILP solve
 /// stopped by its time limit, which then serves every cell of the row
 /// alike). A registry lives as long as its run, so runs never share.
-#[derive(Clone, Default)]
-pub struct SharedPlanners(Arc<Mutex<HashMap<String, Arc<dyn Any + Send + Sync>>>>);
+///
+/// It also carries the cell's memory budget for planners' tables
+/// (`evaluation.memory_budget_mib`; [`SharedPlanners::memory_bytes`]).
+#[derive(Clone)]
+pub struct SharedPlanners(
+    Arc<Mutex<HashMap<String, Arc<dyn Any + Send + Sync>>>>,
+    /// The memory budget of planners' tables, in bytes.
+    u64,
+);
+
+impl Default for SharedPlanners {
+    fn default() -> Self {
+        SharedPlanners(
+            Arc::default(),
+            crate::exact::DEFAULT_MEMORY_BUDGET_MIB << 20,
+        )
+    }
+}
 
 impl std::fmt::Debug for SharedPlanners {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let n = self.0.lock().map(|m| m.len()).unwrap_or(0);
-        write!(f, "SharedPlanners({n} planners)")
+        write!(
+            f,
+            "SharedPlanners({n} planners, budget {} MiB)",
+            self.1 >> 20
+        )
     }
 }
 
 impl SharedPlanners {
-    /// The memoised planner registered under `key`, made by `make` on first use.
+    /// The same registry with a memory budget of `bytes` for the tables of
+    /// the planners made through it (and for any planner asking
+    /// [`SharedPlanners::memory_bytes`]).
+    pub fn with_memory_budget(&self, bytes: u64) -> Self {
+        SharedPlanners(self.0.clone(), bytes)
+    }
+
+    /// The memory budget of a planner's tables, in bytes.
+    pub fn memory_bytes(&self) -> u64 {
+        self.1
+    }
+
+    /// The memoised planner registered under `key`, made by `make` on first
+    /// use, with a memo of at most the budget's worth of decisions of
+    /// `robots` robots (the budget of the cell that made it).
     pub fn shared<P: HistoryPlanner + 'static>(
         &self,
         key: String,
+        robots: usize,
         make: impl FnOnce() -> P,
     ) -> Arc<Memoized<P>> {
         let mut reg = self.0.lock().expect("planner registry");
@@ -157,7 +231,8 @@ impl SharedPlanners {
         {
             return m;
         }
-        let m = Arc::new(Memoized::new(make()));
+        let most = (self.1 / entry_bytes(robots)).min(usize::MAX as u64) as usize;
+        let m = Arc::new(Memoized::bounded(make(), most));
         reg.insert(key, m.clone());
         m
     }
@@ -190,7 +265,7 @@ impl<P: HistoryPlanner> Controller for MemoController<'_, P> {
         let memo = self.memo;
         let (decision, computed) = memo
             .cache
-            .get_or_compute(key, || memo.planner.plan(&self.history).into());
+            .get_or_compute_within(key, memo.most, || memo.planner.plan(&self.history).into());
         let counter = if computed { &memo.plans } else { &memo.hits };
         counter.fetch_add(1, Ordering::Relaxed);
         next.copy_from_slice(&decision);

@@ -215,7 +215,9 @@ impl Algorithm for MilpAlgorithm {
         // the decisions ignore failures: cells differing only in their
         // failure model share them
         let key = memo::failure_blind_key("milp", s, &self.0);
-        let planner = ctx.planners.shared(key, || MilpPlanner::new(s, &self.0));
+        let planner = ctx
+            .planners
+            .shared(key, s.num_robots(), || MilpPlanner::new(s, &self.0));
         Ok(Prepared {
             policy: Policy::Controller(Box::new(planner)),
             extras,

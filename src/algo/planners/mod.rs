@@ -7,6 +7,7 @@
 //! - [`adaptive`]: `resilient`'s paths re-planned for the survivors;
 //! - [`optimal_paths`]: the best joint fixed-path plan by enumeration (tiny instances);
 //! - [`dense`]: the incremental exact evaluator the planners search with;
+//! - [`sampled`]: `resilient`'s scalable mode on sampled failure histories;
 //! - [`memo`]: history planners, their decision memo and the per-run registry;
 //! - [`belief`]: the one belief update FHPE and the MILP plan on.
 
@@ -18,3 +19,4 @@ pub mod memo;
 pub mod milp;
 pub mod optimal_paths;
 pub mod resilient;
+pub mod sampled;

@@ -25,12 +25,23 @@
 //!    approximation and a final polish re-scores windows of 1-2 steps with
 //!    [`crate::exact::evaluate`] (at most `polish_evaluations` calls).
 //!
+//! **Scalable mode** ([`super::sampled`]; `mode: auto`, the default,
+//! switches over by itself): the exact tables hold `3 (t_max + 1) 2^N n`
+//! numbers, so with more than [`MAX_DENSE_ROBOTS`] robots, or when those
+//! tables would outgrow the memory budget (`evaluation.memory_budget_mib`),
+//! the planner scores plans on `failure_samples` sampled failure histories
+//! instead (construction with look-ahead, then ruin-and-recreate rounds,
+//! `sampled_rebuilds`). `mode: exact` refuses instead of switching,
+//! `mode: sampled` always samples. results.json's `planner_objective` says
+//! which mode ran.
+//!
 //! Everything is deterministic (iteration budgets, no clocks; ties keep the
 //! incumbent, then the first candidate in graph order).
 
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
 use super::dense::{dense_exact_reason, Dense, SparseDelta, Tables, MAX_DENSE_ROBOTS};
+use super::sampled::{self, Sampled};
 use crate::algo::{Algorithm, ParamProblems, PrepareContext, Prepared};
 use crate::exact::{self, ExactLimits};
 use crate::graph::{Graph, NodeId};
@@ -52,6 +63,68 @@ pub struct ResilientPlannerParams {
     pub polish_evaluations: usize,
     /// Rounds of ruin and recreate (re-build each robot's path against the others, polish, keep if better).
     pub rebuilds: usize,
+    /// Exact tables or sampled failure histories (default `auto`: exact
+    /// while `N <= 8` and the tables fit the memory budget).
+    pub mode: PlannerMode,
+    /// Failure histories of the scalable mode.
+    pub failure_samples: usize,
+    /// Ruin-and-recreate rounds of the scalable mode.
+    pub sampled_rebuilds: usize,
+}
+
+/// `resilient_planner.mode`: how plans are scored.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlannerMode {
+    /// Exact while it fits (`N <= 8`, tables within the memory budget),
+    /// sampled otherwise.
+    #[default]
+    Auto,
+    /// Always exact; more robots or a larger table is an error.
+    Exact,
+    /// Always on sampled failure histories.
+    Sampled,
+}
+
+/// Bytes of the exact mode's tables for `s`: forward, pre-capture and
+/// backward vectors of `2^N n` numbers for every step, and the search's
+/// scratch (`window + 3` more).
+pub fn exact_table_bytes(s: &Scenario, window: usize) -> u64 {
+    let ns = 1u64 << s.num_robots().min(62);
+    let per_step = ns.saturating_mul(s.num_nodes() as u64 * 8);
+    per_step.saturating_mul(3 * (s.t_max as u64 + 1) + window as u64 + 3)
+}
+
+/// Which mode `p` plans `s` with under a budget of `budget` bytes, or why it cannot.
+pub fn choose_mode(
+    s: &Scenario,
+    p: &ResilientPlannerParams,
+    budget: u64,
+) -> Result<PlannerMode, String> {
+    let fits = s.num_robots() <= MAX_DENSE_ROBOTS && exact_table_bytes(s, p.window) <= budget;
+    let sampled_fits = Sampled::table_bytes(s, p.failure_samples, p.construct_horizon) <= budget;
+    let over = |what: &str, bytes: u64| {
+        format!(
+            "resilient_planner: its {what} tables would take {:.2} GiB, more than `evaluation.memory_budget_mib: {}`",
+            bytes as f64 / (1u64 << 30) as f64,
+            budget >> 20
+        )
+    };
+    match p.mode {
+        PlannerMode::Exact if fits => Ok(PlannerMode::Exact),
+        PlannerMode::Exact if s.num_robots() > MAX_DENSE_ROBOTS => Err(format!(
+            "resilient_planner: mode exact plans with 2^N alive sets, N <= {MAX_DENSE_ROBOTS}; robots.count is {} (mode: auto switches to sampled failure histories)",
+            s.num_robots()
+        )),
+        PlannerMode::Exact => Err(over("exact", exact_table_bytes(s, p.window))
+            + " (mode: auto switches to sampled failure histories)"),
+        PlannerMode::Auto if fits => Ok(PlannerMode::Exact),
+        _ if sampled_fits => Ok(PlannerMode::Sampled),
+        _ => Err(over(
+            "sampled",
+            Sampled::table_bytes(s, p.failure_samples, p.construct_horizon),
+        ) + " (fewer failure_samples would fit)"),
+    }
 }
 
 impl Default for ResilientPlannerParams {
@@ -62,6 +135,9 @@ impl Default for ResilientPlannerParams {
             max_sweeps: 30,
             polish_evaluations: 3000,
             rebuilds: 0,
+            mode: PlannerMode::Auto,
+            failure_samples: 32,
+            sampled_rebuilds: 1,
         }
     }
 }
@@ -95,20 +171,37 @@ impl Algorithm for ResilientPlanner {
     fn check_params(&self, problems: &mut ParamProblems) {
         problems.at_least("construct_horizon", self.0.construct_horizon as u64, 1);
         problems.at_least("window", self.0.window as u64, 1);
+        problems.at_least("failure_samples", self.0.failure_samples as u64, 1);
+        problems.require(self.0.failure_samples <= 1 << 16, "failure_samples", || {
+            format!("must be at most 65536, got {}", self.0.failure_samples)
+        });
     }
     fn check_scenario(&self, s: &Scenario, problems: &mut ParamProblems) {
         // several targets are allowed: E[number caught] = K P(capture), and
         // optimising E[T] still favours early capture
-        problems.require(s.num_robots() <= MAX_DENSE_ROBOTS, "", || {
-            format!(
-                "plans with 2^N alive sets; robots.count is {}, at most {MAX_DENSE_ROBOTS}",
-                s.num_robots()
-            )
-        });
+        problems.require(
+            self.0.mode != PlannerMode::Exact || s.num_robots() <= MAX_DENSE_ROBOTS,
+            "mode",
+            || {
+                format!(
+                    "exact plans with 2^N alive sets; robots.count is {}, at most {MAX_DENSE_ROBOTS} (mode: auto samples failure histories beyond)",
+                    s.num_robots()
+                )
+            },
+        );
     }
-    fn prepare(&self, s: &Scenario, _ctx: &PrepareContext) -> anyhow::Result<Prepared> {
+    fn prepare(&self, s: &Scenario, ctx: &PrepareContext) -> anyhow::Result<Prepared> {
+        let mode =
+            choose_mode(s, &self.0, ctx.planners.memory_bytes()).map_err(anyhow::Error::msg)?;
+        if mode == PlannerMode::Sampled {
+            return Ok(prepare_sampled(s, &self.0, ctx));
+        }
         let (paths, stats) = plan(s, &self.0);
-        let ex = exact::evaluate(s, &paths, &ExactLimits::default()).ok();
+        let limits = ExactLimits {
+            memory_bytes: ctx.planners.memory_bytes(),
+            ..Default::default()
+        };
+        let ex = exact::evaluate(s, &paths, &limits).ok();
         let mut extras = serde_json::Map::new();
         extras.insert("greedy_paths".into(), paths_to_json(s, &paths));
         let approx = dense_exact_reason(s).is_some();
@@ -149,6 +242,42 @@ impl Algorithm for ResilientPlanner {
             artifacts: Vec::new(),
             exact_stand_in: None,
         })
+    }
+}
+
+/// The scalable mode's plan and its extras.
+fn prepare_sampled(s: &Scenario, p: &ResilientPlannerParams, ctx: &PrepareContext) -> Prepared {
+    let (paths, st) = sampled::plan(
+        s,
+        p.failure_samples,
+        p.construct_horizon.max(1),
+        p.sampled_rebuilds,
+        ctx.seed,
+        ctx.cell_key,
+    );
+    let tm = s.t_max as f64;
+    let mut extras = serde_json::Map::new();
+    extras.insert("greedy_paths".into(), paths_to_json(s, &paths));
+    extras.insert(
+        "planner_objective".into(),
+        format!(
+            "sampled: {} failure histories (N = {}; exact tables beyond the budget or N > {MAX_DENSE_ROBOTS})",
+            p.failure_samples,
+            s.num_robots()
+        )
+        .into(),
+    );
+    extras.insert(
+        "constructed_resiliency_score".into(),
+        (st.constructed / tm).into(),
+    );
+    extras.insert("planned_resiliency_score".into(), (st.planned / tm).into());
+    extras.insert("rebuilds_kept".into(), st.rebuilds_kept.into());
+    Prepared {
+        policy: Policy::FixedPaths(paths),
+        extras,
+        artifacts: Vec::new(),
+        exact_stand_in: None,
     }
 }
 
