@@ -158,8 +158,8 @@ struct ScaleCase {
 fn scale_cases(n: usize) -> Vec<ScaleCase> {
     let (graph, runs) = match n {
         0..=8 => ("museum", 200),
-        9..=15 => ("{grid: {width: 10, height: 10}}\nhorizon: n", 100),
-        _ => ("{grid: {width: 20, height: 20}}\nhorizon: n", 20),
+        9..=15 => ("{grid: {width: 10, height: 10}}\nhorizon: n", 50),
+        _ => ("{grid: {width: 20, height: 20}}\nhorizon: n", 10),
     };
     vec![
         ScaleCase {
@@ -235,7 +235,8 @@ pub fn scale_report(sizes: &[usize]) -> anyhow::Result<String> {
                     timing.monte_carlo_seconds,
                     peak_mib().map_or("?".into(), |m| format!("{m:.0}")),
                     j["resiliency_score"].as_f64().unwrap_or(f64::NAN),
-                    j["ci95_half_width"].as_f64().unwrap_or(f64::NAN),
+                    j["ci95_half_width"].as_f64().unwrap_or(f64::NAN)
+                        / j["t_max"].as_f64().unwrap_or(f64::NAN),
                 );
                 if let Some(why) = j["exact_skipped"].as_str() {
                     let _ = writeln!(out, "    exact skipped: {why}");

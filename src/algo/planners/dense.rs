@@ -568,6 +568,7 @@ fn schedule_back(w: &[f64], out: &mut [f64], n: usize, ns: usize) {
 }
 
 /// Forward vectors, backward covectors and prefix sums of one joint plan.
+#[derive(Clone)]
 pub struct Tables {
     /// `paths[r][t]`, `t = 0..=t_max`.
     pub paths: Vec<Vec<NodeId>>,

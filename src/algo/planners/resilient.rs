@@ -70,6 +70,13 @@ pub struct ResilientPlannerParams {
     pub failure_samples: usize,
     /// Ruin-and-recreate rounds of the scalable mode.
     pub sampled_rebuilds: usize,
+    /// Most suffix exchanges between two robots (each followed by a new
+    /// local search) after the first local search; 0 for none.
+    pub exchanges: usize,
+    /// Iterated local search: kicks (one robot's stretch of 3-12 steps
+    /// re-routed at random, then a local search around it), each kept only
+    /// if the exact `E[T]` strictly improves; 0 for none.
+    pub kicks: usize,
 }
 
 /// `resilient_planner.mode`: how plans are scored.
@@ -138,6 +145,8 @@ impl Default for ResilientPlannerParams {
             mode: PlannerMode::Auto,
             failure_samples: 32,
             sampled_rebuilds: 1,
+            exchanges: 0,
+            kicks: 0,
         }
     }
 }
@@ -162,6 +171,12 @@ pub struct PlanStats {
     pub polish_evaluations: usize,
     /// Ruin-and-recreate rebuilds that improved the plan.
     pub rebuilds_kept: usize,
+    /// Suffix exchanges between robots accepted.
+    pub exchanges: usize,
+    /// Exchange candidates scored.
+    pub exchange_candidates: u64,
+    /// Kicks of the iterated local search that improved the plan.
+    pub kicks_kept: usize,
 }
 
 impl Algorithm for ResilientPlanner {
@@ -233,6 +248,13 @@ impl Algorithm for ResilientPlanner {
         extras.insert("accepted_moves".into(), stats.accepted.into());
         extras.insert("candidates_scored".into(), stats.candidates.into());
         extras.insert("rebuilds_kept".into(), stats.rebuilds_kept.into());
+        // only when asked for: results of the default search keep their keys
+        if self.0.exchanges > 0 {
+            extras.insert("exchanges".into(), stats.exchanges.into());
+        }
+        if self.0.kicks > 0 {
+            extras.insert("kicks_kept".into(), stats.kicks_kept.into());
+        }
         if approx {
             extras.insert("polish_evaluations".into(), stats.polish_evaluations.into());
         }
@@ -300,6 +322,25 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
         p.max_sweeps,
         &mut stats,
     );
+    // exchanges: two robots swap their path suffixes where their nodes
+    // allow it (a move no window of one robot can make), then descend again
+    for _ in 0..p.exchanges {
+        let Some((r1, r2, t)) = best_exchange(&mut d, &tables, &mut stats) else {
+            break;
+        };
+        let mut paths = std::mem::take(&mut tables.paths);
+        exchange_suffixes(&mut paths, r1, r2, t);
+        tables = Tables::new(&mut d, paths);
+        stats.exchanges += 1;
+        local_search(
+            &mut d,
+            &mut tables,
+            p.window.max(1),
+            p.max_sweeps,
+            &mut stats,
+        );
+    }
+    iterated_local_search(&mut d, &mut tables, p, &mut stats);
     // ruin and recreate: re-build one robot's path against the others, polish, keep if better
     for _ in 0..p.rebuilds {
         let mut better = false;
@@ -328,6 +369,80 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
         }
     }
     (paths, stats)
+}
+
+/// Robots `r1` and `r2` exchange their nodes at every step after `t`.
+fn exchange_suffixes(paths: &mut [Vec<NodeId>], r1: usize, r2: usize, t: usize) {
+    let tail: Vec<NodeId> = paths[r1][t + 1..].to_vec();
+    let other: Vec<NodeId> = paths[r2][t + 1..].to_vec();
+    paths[r1][t + 1..].copy_from_slice(&other);
+    paths[r2][t + 1..].copy_from_slice(&tail);
+}
+
+/// The best strictly improving suffix exchange `(r1, r2, t)`: robots `r1 <
+/// r2` swap their nodes after step `t`, legal when each one's node at `t`
+/// is the other's at `t + 1` or next to it. Scored exactly from the cached
+/// `M_t` forward to `t_max`, abandoned once the partial sum exceeds the best
+/// (every term is non-negative). Ties keep the first in `(t, r1, r2)` order.
+fn best_exchange(
+    d: &mut Dense,
+    tb: &Tables,
+    stats: &mut PlanStats,
+) -> Option<(usize, usize, usize)> {
+    let s = d.s;
+    let g = &*s.graph;
+    let tm = s.t_max as usize;
+    let nr = d.nr;
+    let len = d.len();
+    let cur = tb.mean_capture_time();
+    let mut best = cur - 1e-10 * cur.max(1.0);
+    let mut found = None;
+    let (mut a, mut b) = (vec![0.0; len], vec![0.0; len]);
+    let mut scratch = vec![0.0; len];
+    let (mut prev, mut pos) = (Vec::with_capacity(nr), Vec::with_capacity(nr));
+    let p = &tb.paths;
+    for t in 0..tm.saturating_sub(1) {
+        for r1 in 0..nr {
+            for r2 in r1 + 1..nr {
+                let ok = g.is_move(p[r1][t], p[r2][t + 1]) && g.is_move(p[r2][t], p[r1][t + 1]);
+                if !ok || p[r1][t + 1..] == p[r2][t + 1..] {
+                    continue;
+                }
+                stats.exchange_candidates += 1;
+                let node = |r: usize, u: usize| -> NodeId {
+                    if u <= t {
+                        p[r][u]
+                    } else if r == r1 {
+                        p[r2][u]
+                    } else if r == r2 {
+                        p[r1][u]
+                    } else {
+                        p[r][u]
+                    }
+                };
+                a.copy_from_slice(tb.forward(t));
+                let mut total = tb.prefix(t);
+                for u in t + 1..tm {
+                    prev.clear();
+                    pos.clear();
+                    prev.extend((0..nr).map(|r| node(r, u - 1)));
+                    pos.extend((0..nr).map(|r| node(r, u)));
+                    scratch.copy_from_slice(&a);
+                    d.step(u as u32, &prev, &pos, &mut scratch, &mut b);
+                    std::mem::swap(&mut a, &mut b);
+                    total += a.iter().sum::<f64>();
+                    if total >= best {
+                        break;
+                    }
+                }
+                if total < best {
+                    best = total;
+                    found = Some((r1, r2, t));
+                }
+            }
+        }
+    }
+    found
 }
 
 fn team_at(paths: &[Vec<NodeId>], t: usize, r: usize, x: NodeId, out: &mut Vec<NodeId>) {
@@ -488,6 +603,68 @@ struct Window<'b> {
     candidates: u64,
 }
 
+/// Iterated local search: `p.kicks` times, re-route one robot's stretch of
+/// 3-12 steps by a random walk that re-joins its path (a fixed-seed
+/// generator: deterministic), descend from there (only windows near the
+/// kick are re-examined at first), and keep the result only if the exact
+/// `E[T]` strictly improves.
+fn iterated_local_search(
+    d: &mut Dense,
+    tb: &mut Tables,
+    p: &ResilientPlannerParams,
+    stats: &mut PlanStats,
+) {
+    let s = d.s;
+    let g = &*s.graph;
+    let tm = s.t_max as usize;
+    if tm < 2 || d.nr == 0 {
+        return;
+    }
+    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    let mut next = move |m: usize| -> usize {
+        state = crate::rng::mix(state);
+        (state % m as u64) as usize
+    };
+    for _ in 0..p.kicks {
+        let r = next(d.nr);
+        let len = 3 + next(10);
+        let a = 1 + next(tm);
+        let b = (a + len - 1).min(tm);
+        let rejoin = (b < tm).then(|| tb.paths[r][b + 1]);
+        let mut walk = Vec::with_capacity(b + 1 - a);
+        let mut from = tb.paths[r][a - 1];
+        for t in a..=b {
+            let moves: Vec<NodeId> = g
+                .closed_neighbourhood(from)
+                .iter()
+                .map(|&x| x as NodeId)
+                .filter(|&x| rejoin.is_none_or(|y| g.distance(x, y) as usize <= b + 1 - t))
+                .collect();
+            from = moves[next(moves.len())];
+            walk.push(from);
+        }
+        if walk[..] == tb.paths[r][a..=b] {
+            continue;
+        }
+        let before = tb.mean_capture_time();
+        let saved = tb.clone();
+        tb.apply(d, r, a, &walk);
+        // a short-window descent around the kick (cheap), the full one at the end
+        let w = p.window.clamp(1, 3);
+        let reach = w + 2;
+        let region = (a.saturating_sub(reach).max(1), (b + reach).min(tm));
+        local_search_in(d, tb, w, p.max_sweeps, stats, Some(region));
+        if tb.mean_capture_time() < before - 1e-10 * before.max(1.0) {
+            stats.kicks_kept += 1;
+        } else {
+            *tb = saved;
+        }
+    }
+    if p.kicks > 0 && p.window > 3 {
+        local_search(d, tb, p.window, p.max_sweeps, stats);
+    }
+}
+
 /// Step 2: best-improvement coordinate descent over windows.
 fn local_search(
     d: &mut Dense,
@@ -495,6 +672,19 @@ fn local_search(
     max_window: usize,
     max_sweeps: usize,
     stats: &mut PlanStats,
+) {
+    local_search_in(d, tb, max_window, max_sweeps, stats, None);
+}
+
+/// [`local_search`], examining at first only window starts in `region`
+/// (all if `None`); later sweeps follow the changes.
+fn local_search_in(
+    d: &mut Dense,
+    tb: &mut Tables,
+    max_window: usize,
+    max_sweeps: usize,
+    stats: &mut PlanStats,
+    region: Option<(usize, usize)>,
 ) {
     let tm = d.s.t_max as usize;
     let nr = d.nr;
@@ -505,7 +695,14 @@ fn local_search(
     let mut ys = vec![SparseDelta::new(d.n, d.ns); max_window + 1];
     // "don't look" bits: a window start is re-examined only after a change
     // nearby in time (of any robot) since it was last examined
-    let mut dirty = vec![vec![true; tm + 1]; nr];
+    let mut dirty = vec![vec![region.is_none(); tm + 1]; nr];
+    if let Some((lo, hi)) = region {
+        for row in dirty.iter_mut() {
+            for x in row[lo..=hi].iter_mut() {
+                *x = true;
+            }
+        }
+    }
     let reach = max_window + 2;
     for _ in 0..max_sweeps {
         stats.sweeps += 1;
