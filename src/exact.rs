@@ -150,6 +150,16 @@ pub fn check_budget(s: &Scenario, states: f64, limits: &ExactLimits) -> Result<(
     Ok(())
 }
 
+/// A size in GiB for a message: three decimals, or three digits of an
+/// exponent when it is astronomical.
+fn gib_text(gib: f64) -> String {
+    if gib < 1e4 {
+        format!("{gib:.3}")
+    } else {
+        format!("{gib:.3e}")
+    }
+}
+
 fn over_budget(s: &Scenario, states: f64, limits: &ExactLimits, most: usize) -> ExactError {
     ExactError::OverBudget {
         states,
@@ -164,7 +174,7 @@ fn over_budget(s: &Scenario, states: f64, limits: &ExactLimits, most: usize) -> 
 pub enum ExactError {
     /// The state space would outgrow the memory budget (estimated before
     /// allocating, or counted as states are created).
-    #[error("exact evaluation would carry {states:.3e} failure states (about {gib:.3} GiB), more than the {most} that `evaluation.memory_budget_mib: {budget_mib}` allows; skipped, the Monte Carlo figures stand alone")]
+    #[error("exact evaluation would carry {states:.3e} failure states (about {} GiB), more than the {most} that `evaluation.memory_budget_mib: {budget_mib}` allows; skipped, the Monte Carlo figures stand alone", gib_text(*.gib))]
     OverBudget {
         /// The states needed (an estimate, or a count so far).
         states: f64,

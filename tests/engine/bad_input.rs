@@ -449,11 +449,13 @@ fn parameter_problems_have_key_paths_and_come_with_the_others() {
         .unwrap();
     assert_eq!(lr.line, Some(7), "{text}");
     // a scenario-dependent check (team size) names the algorithm
+    // (resilient_planner switches to sampled failure histories beyond 8
+    // robots since issue 14; adaptive_planner still refuses)
     let big = GOOD
         .replace("count: 2, start: [1, 1]", "count: 9, start: 1")
         .replace(
             "algorithm: {fixed_paths: {paths: [[1, 2, 3], [1, 1, 2]]}}",
-            "algorithm: resilient_planner",
+            "algorithm: adaptive_planner",
         )
         .replace(
             "predeployment: [0.1, 0.2], in_execution: [0.05, 0.0]",
@@ -461,7 +463,9 @@ fn parameter_problems_have_key_paths_and_come_with_the_others() {
         );
     let text = err(&big).to_string();
     assert!(
-        text.contains("algorithm.resilient_planner: plans with 2^N alive sets"),
+        text.contains(
+            "algorithm.adaptive_planner: re-plans with the exact planner (2^N alive sets)"
+        ),
         "{text}"
     );
 }

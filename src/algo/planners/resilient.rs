@@ -649,8 +649,8 @@ fn iterated_local_search(
         let before = tb.mean_capture_time();
         let saved = tb.clone();
         tb.apply(d, r, a, &walk);
-        // a short-window descent around the kick (cheap), the full one at the end
-        let w = p.window.clamp(1, 3);
+        // a descent around the kick (only windows near it at first)
+        let w = p.window.max(1);
         let reach = w + 2;
         let region = (a.saturating_sub(reach).max(1), (b + reach).min(tm));
         local_search_in(d, tb, w, p.max_sweeps, stats, Some(region));
@@ -659,9 +659,6 @@ fn iterated_local_search(
         } else {
             *tb = saved;
         }
-    }
-    if p.kicks > 0 && p.window > 3 {
-        local_search(d, tb, p.window, p.max_sweeps, stats);
     }
 }
 
