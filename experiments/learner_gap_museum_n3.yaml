@@ -4,6 +4,11 @@
 # (learning rate 1e-3, the authors' code's optimiser) close the gap? If a
 # variant closes it, the paper-scale figure is the budget's limit, not the
 # method's. Every learner at its defaults otherwise (docs/yaml.md); one seed.
+# The four learners that train without failures are not trained here: their
+# Table II models (table23_learners_n3) and Adam models
+# (learner_adam_museum_n3) are the same as they would be on this cell, so
+# `rmures eval` scores their weights on it (docs/learners.md gives the
+# commands); their 90000-epoch runs were not made (about 10 CPU-min each).
 #   cargo run --release -- run experiments/learner_gap_museum_n3.yaml --out docs/results/learners/learner_gap_museum_n3
 name: learner_gap_museum_n3
 seed: 1
@@ -24,15 +29,3 @@ sweep:
     - {vdn: {epochs: 30000}}
     - {vdn: {epochs: 90000}}
     - {vdn: {epochs: 30000, optimizer: adam, learning_rate: 0.001}}
-    - {ce_pg: {epochs: 30000}}
-    - {ce_pg: {epochs: 90000}}
-    - {ce_pg: {epochs: 30000, optimizer: adam, learning_rate: 0.001}}
-    - {msac_searcher: {epochs: 30000}}
-    - {msac_searcher: {epochs: 90000}}
-    - {msac_searcher: {epochs: 30000, optimizer: adam, learning_rate: 0.001}}
-    - {pd_fac: {epochs: 30000}}
-    - {pd_fac: {epochs: 90000}}
-    - {pd_fac: {epochs: 30000, optimizer: adam, learning_rate: 0.001}}
-    - {drl_searcher: {epochs: 30000}}
-    - {drl_searcher: {epochs: 90000}}
-    - {drl_searcher: {epochs: 30000, optimizer: adam, learning_rate: 0.001}}

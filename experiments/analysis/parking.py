@@ -6,7 +6,8 @@ t_max (it never moves again). Greedy policies of learners on the discounted
 history encoding can do this: once a robot has stayed a few steps its history
 is close to a fixed point, so its greedy move stays the same. For each cell
 of the given results.json files this prints the learner, graph, team, rho,
-seed, exact RS and how many robots park (and from which step on), then the
+seed, exact RS and how many robots park (and from which step on; rho_exec
+0 for failure schedules), then the
 mean exact RS of the cells with and without parked robots, per learner.
 
     python3 experiments/analysis/parking.py docs/results/learners/table2_learners*/results.json
@@ -37,7 +38,7 @@ def main(files):
                 continue
             parked = [parked_from(p, c["t_max"]) for p in paths]
             n_parked = sum(p is not None for p in parked)
-            rows.append((c["algorithm"], c["graph"], c["robots"], c["rho_pre"], c["rho_exec"], c["seed"], rs, n_parked, parked))
+            rows.append((c["algorithm"], c["graph"], c["robots"], c.get("rho_pre") or 0.0, c.get("rho_exec") or 0.0, c["seed"], rs, n_parked, parked))
     print(f"{'learner':<14} {'graph':<7} {'N':>2} {'rho_pre':>7} {'rho_exec':>8} {'seed':>4} {'exact RS':>8}  parked robots (from step)")
     for r in rows:
         steps = ", ".join(str(p) for p in r[8] if p is not None)
