@@ -14,6 +14,7 @@
 //! - [`env`]: the simulator's episode one step at a time, for environments
 //!   (the Python package's PettingZoo and vectorised ones);
 //! - [`policy`]: what the engine runs (fixed paths or a controller);
+//!   [`epsilon`]: test-time exploration around any controller;
 //! - [`algo`]: the [`algo::Algorithm`] trait, the registry and the searchers;
 //! - [`nn`]: small MLPs with hand-written backprop, mixers, optimizers;
 //! - [`runner`] and [`report`]: running an experiment and writing its files;
@@ -50,6 +51,7 @@ pub mod bench;
 pub mod cancel;
 pub mod config;
 pub mod env;
+pub mod epsilon;
 pub mod exact;
 pub mod figures;
 pub mod graph;

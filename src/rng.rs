@@ -34,6 +34,10 @@ pub enum Purpose {
     Training = 4,
     /// Parameter initialisation and planning (stream = a sub-purpose index).
     Setup = 5,
+    /// Test-time exploration (`evaluation.epsilon`) in one evaluation
+    /// episode, apart from the policy's own stream so that `epsilon = 0`
+    /// leaves every other draw as it was.
+    Exploration = 6,
 }
 
 /// The SplitMix64 finaliser: a bijective 64-bit mix.

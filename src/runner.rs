@@ -7,9 +7,11 @@
 //! directory, [`crate::resume`], keeps on disk) and stops before the next
 //! cell once [`RunOptions::cancel`] is raised.
 
+use crate::algo::learners::training::json_f64;
 use crate::algo::{Artifact, LearnerWeights, PrepareContext, Prepared, SharedPlanners};
 use crate::cancel::Cancel;
 use crate::config::{Cell, Experiment};
+use crate::epsilon::EpsilonGreedy;
 use crate::exact::{self, ExactLimits, ExactResult};
 use crate::model::Scenario;
 use crate::model::{CaptureRule, ExecFailures, FailedRobots, Motion};
@@ -125,6 +127,11 @@ pub struct CellResult {
     /// Why there is no exact figure, when there is none.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub exact_skipped: Option<String>,
+    /// Test-time exploration (`evaluation.epsilon`), when positive: the
+    /// Monte Carlo figures are then the exploring policy's, and the
+    /// `greedy_exact_*` extras the exact figures of the policy without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub test_epsilon: Option<f64>,
     /// The algorithm's own figures (`greedy_paths`, training statistics, ...).
     #[serde(flatten)]
     pub extras: serde_json::Map<String, serde_json::Value>,
@@ -262,11 +269,21 @@ pub fn eval_weights(
             );
         }
         extras.insert("policy".into(), weights.describe().into());
-        let prepared = Prepared {
-            policy,
-            extras,
-            artifacts: Vec::new(),
-            exact_stand_in: None,
+        let prepared = if cell.raw.evaluation.epsilon.get() > 0.0 {
+            // exploration needs the policy that decides from real histories
+            Prepared {
+                exact_stand_in: policy.fixed_paths().map(<[_]>::to_vec),
+                policy: Policy::Controller(Box::new(weights.controller_for(&cell.scenario)?)),
+                extras,
+                artifacts: Vec::new(),
+            }
+        } else {
+            Prepared {
+                policy,
+                extras,
+                artifacts: Vec::new(),
+                exact_stand_in: None,
+            }
         };
         evaluate_cell(
             cell,
@@ -392,6 +409,12 @@ pub fn evaluate_cell(
         None => exact_figures(cell, name, &prepared.policy, opts)?,
     };
     let exact_seconds = t2.elapsed().as_secs_f64();
+    let epsilon = raw.evaluation.epsilon.get();
+    let (mut prepared, exact, exact_skipped) = if epsilon > 0.0 {
+        explore(cell, name, prepared, exact, epsilon)?
+    } else {
+        (prepared, exact, exact_skipped)
+    };
 
     let t1 = Instant::now();
     let totals = montecarlo::evaluate(s, &prepared.policy, raw.seed, cell.key, runs, &|n| {
@@ -421,8 +444,65 @@ pub fn evaluate_cell(
         },
         reused: false,
     };
-    let result = cell_result(cell, name, &totals, exact, exact_skipped, prepared.extras);
+    let extras = std::mem::take(&mut prepared.extras);
+    let mut result = cell_result(cell, name, &totals, exact, exact_skipped, extras);
+    result.test_epsilon = (epsilon > 0.0).then_some(epsilon);
     Ok((result, timing, prepared.artifacts))
+}
+
+/// Test-time exploration (`evaluation.epsilon > 0`, [`crate::epsilon`]):
+/// the prepared controller made epsilon-greedy for Monte Carlo; the exact
+/// figures of the policy without exploration move to the `greedy_exact_*`
+/// extras, and the cell's own exact figures are skipped with the reason.
+fn explore(
+    cell: &Cell,
+    name: &str,
+    mut prepared: Prepared,
+    exact: Option<ExactResult>,
+    epsilon: f64,
+) -> anyhow::Result<(Prepared, Option<ExactResult>, Option<String>)> {
+    let s = &cell.scenario;
+    let Policy::Controller(inner) = prepared.policy else {
+        anyhow::bail!(
+            "evaluation.epsilon is {epsilon}, but {name}'s policy is fixed paths, which cannot \
+             react to a random move; test-time exploration needs a policy that decides from \
+             the robots' positions (every learner's does)"
+        );
+    };
+    if let Some(e) = &exact {
+        let x = &mut prepared.extras;
+        if s.target.count == 1 {
+            x.insert(
+                "greedy_exact_mean_capture_time".into(),
+                json_f64(e.mean_capture_time),
+            );
+            x.insert(
+                "greedy_exact_resiliency_score".into(),
+                json_f64(e.resiliency_score),
+            );
+        } else {
+            x.insert(
+                "greedy_exact_mean_targets_captured".into(),
+                json_f64(e.mean_targets_captured),
+            );
+        }
+        x.insert(
+            "greedy_exact_capture_probability".into(),
+            json_f64(e.capture_probability),
+        );
+    }
+    prepared.policy = Policy::Controller(Box::new(EpsilonGreedy::new(
+        inner,
+        s.graph.clone(),
+        epsilon,
+        cell.raw.seed,
+        cell.key,
+    )));
+    let why = format!(
+        "evaluation.epsilon is {epsilon}: the robots explore at random, so Monte Carlo only \
+         (greedy_exact_* are the exact figures without exploration)"
+    );
+    Ok((prepared, None, Some(why)))
 }
 
 /// The exact figures of a policy, or why there are none (`evaluation.exact`:
@@ -511,6 +591,7 @@ fn cell_result(
         exact_mean_targets_captured: (k > 1)
             .then(|| exact.as_ref().map(|e| e.mean_targets_captured)),
         exact_skipped,
+        test_epsilon: None,
         extras,
     }
 }

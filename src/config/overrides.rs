@@ -157,7 +157,29 @@ pub fn compact(v: &Value) -> String {
     serde_json::to_string(v).unwrap_or_else(|_| format!("{v:?}"))
 }
 
-/// The cross product of a sweep, in order (the last key varies fastest).
+/// The separator of a joint sweep key (`graph+robots.start+target.start`):
+/// its keys vary together, each value of the sweep being a list with one
+/// value per key.
+pub const JOINT: char = '+';
+
+/// The `(key, value)` pairs of one value of sweep key `key`: itself, or for
+/// a joint key its keys with the entries of the list `v` (checked when the
+/// sweep is parsed: a list of one value per key).
+fn pairs(key: &str, v: &Value) -> Vec<(String, Value)> {
+    match v {
+        Value::Sequence(items) if key.contains(JOINT) => key
+            .split(JOINT)
+            .zip(items)
+            .map(|(k, x)| (k.to_string(), x.clone()))
+            .collect(),
+        _ => vec![(key.to_string(), v.clone())],
+    }
+}
+
+/// The cross product of a sweep, in order (the last key varies fastest); a
+/// joint key's values set all of its keys at once, written as separate
+/// `key=value` pairs (so a cell's name and random key are those of the same
+/// keys swept one by one).
 pub fn cross_product(sweep: &[(String, Vec<Value>)]) -> Vec<Vec<(String, Value)>> {
     let mut cells: Vec<Vec<(String, Value)>> = vec![Vec::new()];
     for (key, values) in sweep {
@@ -165,7 +187,7 @@ pub fn cross_product(sweep: &[(String, Vec<Value>)]) -> Vec<Vec<(String, Value)>
         for c in &cells {
             for v in values {
                 let mut c2 = c.clone();
-                c2.push((key.clone(), v.clone()));
+                c2.extend(pairs(key, v));
                 next.push(c2);
             }
         }
@@ -254,5 +276,20 @@ mod tests {
         assert_eq!(c.len(), 6);
         assert_eq!(assignment_text(&c[0]), "a=1,b=\"x\"");
         assert_eq!(assignment_text(&c[5]), "a=2,b=\"z\"");
+    }
+
+    #[test]
+    fn a_joint_key_sets_its_keys_together() {
+        let s = vec![
+            (
+                "g+t.start".to_string(),
+                vec![doc("[museum, 66]"), doc("[office, 54]")],
+            ),
+            ("n".to_string(), vec![Value::from(3), Value::from(4)]),
+        ];
+        let c = cross_product(&s);
+        assert_eq!(c.len(), 4);
+        assert_eq!(assignment_text(&c[0]), "g=\"museum\",t.start=66,n=3");
+        assert_eq!(assignment_text(&c[3]), "g=\"office\",t.start=54,n=4");
     }
 }

@@ -7,7 +7,7 @@
 //! edges) are checked in stage two, [`crate::config::validate`].
 //! Defaults live in one place, the `Default` impls below; docs/yaml.md lists them.
 
-use super::values::{bounded, Horizon, InExecution, PerRobot};
+use super::values::{bounded, Horizon, InExecution, PerRobot, Probability};
 use crate::algo::AlgorithmSpec;
 use crate::graph::GraphFile;
 use crate::impl_tagged_deserialize;
@@ -281,6 +281,10 @@ pub struct TargetSpec {
     /// Where it starts (default `uniform_excluding_depot_neighbourhood`).
     #[serde(default)]
     pub start: StartSpec,
+    /// Where it starts in the learners' training episodes (default: `start`);
+    /// evaluation, exact and Monte Carlo, always uses `start`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub training_start: Option<StartSpec>,
     /// Number of independent targets `K` (default 1).
     #[serde(default = "one", deserialize_with = "target_count")]
     pub count: usize,
@@ -299,6 +303,7 @@ impl Default for TargetSpec {
         TargetSpec {
             motion: MotionSpec::default(),
             start: StartSpec::default(),
+            training_start: None,
             count: 1,
         }
     }
@@ -494,6 +499,15 @@ pub struct EvaluationSpec {
     /// it whenever the policy is deterministic.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub exact: Option<bool>,
+    /// Test-time exploration: each functioning robot replaces its policy's
+    /// move by a uniform legal move with this probability (default 0; the
+    /// authors' evaluation script uses 0.1). Monte Carlo only.
+    #[serde(default, skip_serializing_if = "is_zero_probability")]
+    pub epsilon: Probability,
+}
+
+fn is_zero_probability(p: &Probability) -> bool {
+    p.get() == 0.0
 }
 
 fn default_runs() -> u64 {
@@ -509,6 +523,7 @@ impl Default for EvaluationSpec {
         EvaluationSpec {
             runs: default_runs(),
             exact: None,
+            epsilon: Probability::default(),
         }
     }
 }
@@ -568,10 +583,48 @@ impl<'de> Visitor<'de> for SweepVisitor {
                     "sweep `{k}` has an empty list: give at least one value"
                 )));
             }
+            check_joint(&k, &v).map_err(de::Error::custom)?;
             out.push((k, v));
         }
         Ok(Sweep(out))
     }
+}
+
+/// A joint sweep key (`a+b`, keys varied together): distinct keys, none of
+/// them `sweep`, and every value a list with one entry per key.
+fn check_joint(k: &str, values: &[serde_yaml::Value]) -> Result<(), String> {
+    use crate::config::overrides::JOINT;
+    if !k.contains(JOINT) {
+        return Ok(());
+    }
+    let keys: Vec<&str> = k.split(JOINT).collect();
+    for (i, key) in keys.iter().enumerate() {
+        if key.is_empty() || key.split('.').any(str::is_empty) {
+            return Err(format!(
+                "sweep `{k}`: `{key}` is not a dotted key (a joint key is `a.b+c.d`)"
+            ));
+        }
+        if *key == "sweep" || key.starts_with("sweep.") {
+            return Err("a sweep cannot sweep `sweep`".into());
+        }
+        if keys[..i].contains(key) {
+            return Err(format!("sweep `{k}`: `{key}` is listed twice"));
+        }
+    }
+    for (i, v) in values.iter().enumerate() {
+        match v {
+            serde_yaml::Value::Sequence(items) if items.len() == keys.len() => {}
+            _ => {
+                return Err(format!(
+                    "sweep `{k}`: value {i} must be a list of {} values, one per key ({}), got {}",
+                    keys.len(),
+                    keys.join(", "),
+                    crate::config::overrides::compact(v)
+                ))
+            }
+        }
+    }
+    Ok(())
 }
 
 impl<'de> Deserialize<'de> for Sweep {

@@ -62,15 +62,31 @@ pub fn scenario(raw: &RawExperiment, graph: Arc<Graph>) -> Result<Scenario, Vec<
     let starts = robot_starts(raw, g, &mut c);
     let t_max = horizon(raw, g, &mut c);
     let complete = (starts.len() == n_robots).then_some(&starts[..]);
-    let start = target_start(raw, g, complete, &mut c);
+    let start = target_start(&raw.target.start, "target.start", g, complete, &mut c);
+    let training_start = raw
+        .target
+        .training_start
+        .as_ref()
+        .map(|spec| target_start(spec, "target.training_start", g, complete, &mut c));
     let motion = target_motion(raw, g, &mut c);
     let failure = failure_model(raw, t_max, &mut c);
+    exploration(raw, &mut c);
     for (path, message) in raw.algorithm.check_params() {
         c.push(&path, message);
     }
     if !c.0.is_empty() {
         return Err(c.0);
     }
+    let training_start = match training_start {
+        None => None,
+        Some(Some(p)) => Some(p),
+        Some(None) => {
+            return Err(vec![FieldProblem {
+                path: "target.training_start".into(),
+                message: "invalid training start".into(),
+            }])
+        }
+    };
     let (Some(start), Some(motion)) = (start, motion) else {
         return Err(vec![FieldProblem {
             path: "target".into(),
@@ -80,7 +96,8 @@ pub fn scenario(raw: &RawExperiment, graph: Arc<Graph>) -> Result<Scenario, Vec<
     let s = Scenario {
         graph: graph.clone(),
         starts,
-        target: TargetModel::new(start, motion, raw.target.count),
+        target: TargetModel::new(start, motion, raw.target.count)
+            .with_training_start(training_start),
         failure,
         capture: raw.capture,
         t_max,
@@ -92,6 +109,27 @@ pub fn scenario(raw: &RawExperiment, graph: Arc<Graph>) -> Result<Scenario, Vec<
         return Err(c.0);
     }
     Ok(s)
+}
+
+/// Algorithms whose policy is fixed paths: they cannot react to a random
+/// move, so test-time exploration refuses them (the runner checks the
+/// policy itself too).
+const FIXED_PATH_ALGORITHMS: [&str; 3] = ["fixed_paths", "resilient_planner", "optimal_paths"];
+
+/// `evaluation.epsilon`: exploring is Monte Carlo only, and needs a policy
+/// that decides from the robots' positions.
+fn exploration(raw: &RawExperiment, c: &mut Collect) {
+    let eps = raw.evaluation.epsilon.get();
+    if eps == 0.0 {
+        return;
+    }
+    if raw.evaluation.exact == Some(true) {
+        c.push("evaluation.epsilon", format!("is {eps} but evaluation.exact is true: exploring robots move at random, so there are no exact figures (the policy's without exploration are reported as greedy_exact_*); drop `exact: true`"));
+    }
+    let name = raw.algorithm.name();
+    if FIXED_PATH_ALGORITHMS.contains(&name) {
+        c.push("evaluation.epsilon", format!("is {eps} but `{name}` plays fixed paths, which cannot react to a random move; test-time exploration is for policies that decide from the robots' positions (the learners, fhpe, milp, adaptive_planner, random_walk)"));
+    }
 }
 
 /// `robots.start`: one node per robot (the graph's depot by default).
@@ -131,25 +169,27 @@ fn horizon(raw: &RawExperiment, g: &Graph, c: &mut Collect) -> u32 {
     }
 }
 
-/// `target.start`: the start distribution over the nodes (`starts`: the
-/// robots' start nodes, `None` if they have problems of their own).
+/// `target.start` or `target.training_start` (at `at`): the start
+/// distribution over the nodes (`starts`: the robots' start nodes, `None`
+/// if they have problems of their own).
 fn target_start(
-    raw: &RawExperiment,
+    spec: &StartSpec,
+    at: &str,
     g: &Graph,
     starts: Option<&[NodeId]>,
     c: &mut Collect,
 ) -> Option<Vec<f64>> {
     let n = g.num_nodes();
-    match &raw.target.start {
+    match spec {
         StartSpec::UniformExcludingDepotNeighbourhood => {
             let d = start_distribution(g, starts?);
             if d.is_none() {
-                c.push("target.start", "uniform_excluding_depot_neighbourhood leaves no node: every node is a start node or next to one; use `uniform` or list nodes");
+                c.push(at, "uniform_excluding_depot_neighbourhood leaves no node: every node is a start node or next to one; use `uniform` or list nodes");
             }
             d
         }
         StartSpec::Uniform => Some(vec![1.0 / n as f64; n]),
-        StartSpec::Node(l) => node(g, l, "target.start.node", c).map(|v| {
+        StartSpec::Node(l) => node(g, l, &format!("{at}.node"), c).map(|v| {
             let mut p = vec![0.0; n];
             p[v] = 1.0;
             p
@@ -158,10 +198,10 @@ fn target_start(
             let mut p = vec![0.0; n];
             let mut ok = true;
             for (i, l) in ls.iter().enumerate() {
-                match node(g, l, &format!("target.start.uniform_over[{i}]"), c) {
+                match node(g, l, &format!("{at}.uniform_over[{i}]"), c) {
                     Some(v) if p[v] > 0.0 => {
                         c.push(
-                            &format!("target.start.uniform_over[{i}]"),
+                            &format!("{at}.uniform_over[{i}]"),
                             format!("node {l} is listed twice"),
                         );
                         ok = false;
@@ -178,21 +218,21 @@ fn target_start(
             for (l, x) in &w.0 {
                 if !x.is_finite() || *x < 0.0 {
                     c.push(
-                        "target.start.weights",
+                        &format!("{at}.weights"),
                         format!(
                             "weight of node {l} is {x}: weights must be finite and non-negative"
                         ),
                     );
                     ok = false;
                 }
-                match node(g, l, "target.start.weights", c) {
+                match node(g, l, &format!("{at}.weights"), c) {
                     Some(v) => p[v] = *x,
                     None => ok = false,
                 }
             }
             let sum: f64 = p.iter().sum();
             if ok && (sum - 1.0).abs() > SUM_TOLERANCE {
-                c.push("target.start.weights", format!("weights sum to {sum}, not 1 (within {SUM_TOLERANCE:e}); they are not renormalised"));
+                c.push(&format!("{at}.weights"), format!("weights sum to {sum}, not 1 (within {SUM_TOLERANCE:e}); they are not renormalised"));
                 ok = false;
             }
             ok.then_some(p)

@@ -119,12 +119,22 @@ impl Motion {
 }
 
 /// The target model: start distribution, motion, and how many targets.
+///
+/// The start distribution is the evaluation's (the exact evaluator, the
+/// simulator and the planners' prior read it); learners' training episodes
+/// may start the target elsewhere ([`TargetModel::with_training_start`],
+/// YAML `target.training_start`; the authors' code trains on five nodes and
+/// tests on one, baselines.md divergence 2).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TargetModel {
     /// `P(e_0 = v)` for every node.
     pub start: Vec<f64>,
     /// Cumulative start distribution (for sampling), last entry 1.
     pub start_cdf: Vec<f64>,
+    /// The start distribution of training episodes, when it differs from `start`.
+    pub training_start: Option<Vec<f64>>,
+    /// Its cumulative form (for sampling).
+    training_start_cdf: Option<Vec<f64>>,
     /// How the target moves.
     pub motion: Motion,
     /// Number of independent targets `K`.
@@ -147,10 +157,26 @@ impl TargetModel {
         TargetModel {
             start,
             start_cdf,
+            training_start: None,
+            training_start_cdf: None,
             motion,
             count,
             matrix_cdf,
         }
+    }
+
+    /// The same model whose training episodes start the target(s) by
+    /// `start` instead (`None`: as in evaluation).
+    pub fn with_training_start(mut self, start: Option<Vec<f64>>) -> Self {
+        self.training_start_cdf = start.as_deref().map(cumulative);
+        self.training_start = start;
+        self
+    }
+
+    /// The start distribution of training episodes (the evaluation's unless
+    /// [`TargetModel::with_training_start`] set another).
+    pub fn training_start(&self) -> &[f64] {
+        self.training_start.as_deref().unwrap_or(&self.start)
     }
 }
 
@@ -200,6 +226,14 @@ impl TargetModel {
     #[inline]
     pub fn sample_start<R: Rng + ?Sized>(&self, rng: &mut R) -> NodeId {
         sample_cdf(&self.start_cdf, unit_f64(rng))
+    }
+
+    /// Draws the start node of one target in a training episode (one
+    /// uniform number, like [`TargetModel::sample_start`]).
+    #[inline]
+    pub fn sample_training_start<R: Rng + ?Sized>(&self, rng: &mut R) -> NodeId {
+        let cdf = self.training_start_cdf.as_ref().unwrap_or(&self.start_cdf);
+        sample_cdf(cdf, unit_f64(rng))
     }
 }
 

@@ -40,9 +40,27 @@ impl World {
     /// from `rng`) and the robots stand on their start nodes.
     #[inline]
     pub fn start<R: Rng + ?Sized>(&mut self, s: &Scenario, rng: &mut R) {
+        self.start_from(s, rng, false);
+    }
+
+    /// [`World::start`] for a learner's training episode: the targets draw
+    /// from the training start distribution
+    /// ([`super::TargetModel::training_start`]), which is the evaluation's
+    /// unless the experiment sets `target.training_start`.
+    #[inline]
+    pub fn start_training<R: Rng + ?Sized>(&mut self, s: &Scenario, rng: &mut R) {
+        self.start_from(s, rng, true);
+    }
+
+    #[inline]
+    fn start_from<R: Rng + ?Sized>(&mut self, s: &Scenario, rng: &mut R, training: bool) {
         self.targets.clear();
         for _ in 0..s.target.count {
-            self.targets.push(s.target.sample_start(rng));
+            self.targets.push(if training {
+                s.target.sample_training_start(rng)
+            } else {
+                s.target.sample_start(rng)
+            });
         }
         self.prev_targets.clear();
         self.pos.clear();

@@ -45,14 +45,16 @@ fn the_yaml_reference_examples_run() {
 fn every_shipped_experiment_is_valid() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut n = 0;
-    for entry in std::fs::read_dir(root.join("experiments")).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "yaml") {
-            config::load(&path, &[]).unwrap_or_else(|e| panic!("{e}"));
-            n += 1;
+    for dir in ["experiments", "experiments/authors_protocol"] {
+        for entry in std::fs::read_dir(root.join(dir)).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "yaml") {
+                config::load(&path, &[]).unwrap_or_else(|e| panic!("{e}"));
+                n += 1;
+            }
         }
     }
-    assert!(n >= 1);
+    assert!(n >= 6);
 }
 
 /// The lines of a markdown file's ```sh blocks.

@@ -8,6 +8,12 @@
 //! of each transition); an actor keeps whatever else it needs (Q values,
 //! action probabilities) through its hooks.
 //!
+//! Training episodes start the target(s) from the scenario's *training*
+//! start distribution ([`World::start_training`]: YAML
+//! `target.training_start`, the evaluation's `target.start` when absent),
+//! so every learner trains on what the experiment says without code of its
+//! own; evaluation always uses `target.start`.
+//!
 //! The whole episode draws from one stream, in this order: the targets'
 //! start nodes, pre-deployment failures, then per step the failures, the
 //! targets' move and each functioning robot's move (robot order), so a
@@ -123,7 +129,7 @@ impl EpisodeCollector {
         let nr = s.num_robots();
         let (w, traj) = (&mut self.world, &mut self.traj);
         traj.clear(nr);
-        w.start(s, rng);
+        w.start_training(s, rng);
         w.deploy(&self.failures, rng);
         // t = 0 capture (node rule only): nothing to learn from
         w.capture(0, false);

@@ -10,6 +10,8 @@
 //! - [`checks`]: the parameter checks every learner shares;
 //! - [`replay`]: the seeded replay buffer of the off-policy learners;
 //! - [`softmax_policy`]: per-robot softmax policies sampled at test time;
+//! - [`greedy_policy`]: per-robot networks' greedy policy as a controller
+//!   (what test-time exploration, `evaluation.epsilon`, wraps);
 //! - [`distribution`]: categorical cost-to-go distributions (support, C51
 //!   projection, Bellman target) for the distributional learners;
 //! - [`vdn`]: V2DN and VDN (value decomposition, paper Algorithm 1);
@@ -21,6 +23,7 @@ pub mod checks;
 pub mod distribution;
 pub mod encoder;
 pub mod episode;
+pub mod greedy_policy;
 pub mod msac_searcher;
 pub mod replay;
 pub mod softmax_policy;

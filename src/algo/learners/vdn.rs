@@ -22,7 +22,9 @@
 //!
 //! The trained greedy policy is deterministic and each robot sees only its
 //! own history, so it is a set of fixed paths
-//! ([`HistoryEncoder::greedy_paths`]), evaluated exactly by the runner. The
+//! ([`HistoryEncoder::greedy_paths`]), evaluated exactly by the runner;
+//! Monte Carlo steps the same policy as a controller ([`GreedyNets`]), which
+//! test-time exploration (`evaluation.epsilon`) can wrap. The
 //! weights are written as the learners' JSON artifact ([`LearnerWeights`]),
 //! which `rmures eval` replays on another scenario of the same graph.
 //!
@@ -34,6 +36,7 @@
 use super::checks;
 use super::encoder::HistoryEncoder;
 use super::episode::{Actor, EpisodeCollector, Rewards, Trajectory};
+use super::greedy_policy::GreedyNets;
 use super::training::{json_f64, TrainingLog};
 use super::weights::LearnerWeights;
 use crate::algo::algorithm::report_epochs;
@@ -213,11 +216,14 @@ impl Algorithm for LearnerAlgorithm {
         }
         let mut paths = paths_raw;
         pad_paths(&mut paths, s.t_max);
+        // the same greedy policy, deciding from the robots' real histories
+        // (what test-time exploration wraps); exact figures from its paths
+        let greedy = GreedyNets::new(tr.nets, tr.encoder, s);
         Ok(Prepared {
-            policy: Policy::FixedPaths(paths),
+            policy: Policy::Controller(Box::new(greedy)),
             extras,
             artifacts,
-            exact_stand_in: None,
+            exact_stand_in: Some(paths),
         })
     }
 }

@@ -11,6 +11,7 @@
 //! set of fixed paths that the engine evaluates exactly.
 
 use super::encoder::HistoryEncoder;
+use super::greedy_policy::GreedyNets;
 use crate::graph::NodeId;
 use crate::model::Scenario;
 use crate::nn::Mlp;
@@ -146,6 +147,16 @@ impl LearnerWeights {
     /// The policy `rmures eval` evaluates: the greedy paths on `s`.
     pub fn policy_for(&self, s: &Scenario) -> anyhow::Result<Policy> {
         Ok(Policy::FixedPaths(self.greedy_paths(s)?))
+    }
+
+    /// The same greedy policy as a controller deciding from the robots'
+    /// real histories (for test-time exploration), checked like
+    /// [`LearnerWeights::greedy_paths`].
+    pub fn controller_for(&self, s: &Scenario) -> anyhow::Result<GreedyNets> {
+        self.greedy_paths(s)?;
+        let n = s.num_nodes();
+        let encoder = HistoryEncoder { n, beta: self.beta };
+        Ok(GreedyNets::new(self.networks(n)?, encoder, s))
     }
 
     /// What results.json says the evaluated policy is.

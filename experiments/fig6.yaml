@@ -1,0 +1,38 @@
+# Paper Fig. 6 (scalability): the 10 x 10 grid (`grid10x10`, depot = node 1,
+# a corner), t_max = n = 100, N = 1 ... 15, the target uniform away from
+# the depot and random-walking, same-node capture, 1000 runs. Two failure
+# cases: pre-deployment rho = 0.2 and in-execution (independent per step)
+# rho = 0.04 (choice: the paper's Fig. 6 values are not in the shared paper
+# data; these are the middle of Table II's and the smallest of Table III's
+# columns).
+# Algorithms: v2dn (the paper's), vdn, fhpe (sequential allocation: linear
+# in N). Not here: resilient_planner and adaptive_planner (they plan over
+# the 2^N alive sets: refused beyond their dense limit, and at N >= 10 far
+# beyond this run's time budget; the planners' scaling is another issue);
+# milp (needs the `milp` build; one MILP per step and robot team of 15);
+# ce_pg, msac_searcher (fit, but outside this run's time budget: add them
+# with --set 'sweep.algorithm=[...]'); pd_fac, drl_searcher (not in the
+# registry yet); optimal_paths (tiny instances only).
+# Exact figures: for the greedy learners' fixed paths (n 2^N numbers per
+# step: up to 3.3 M at N = 15) and FHPE under pre-deployment failures
+# (2^N alive-set rollouts); skipped with a reason where too large.
+#   cargo run --release -- run experiments/fig6.yaml --out docs/results/fig6
+name: fig6
+seed: 1
+graph: grid10x10
+robots: {count: 1}
+target: {motion: random_walk, start: uniform_excluding_depot_neighbourhood}
+failure: {predeployment: 0.2}
+capture: node
+horizon: n
+algorithm: {v2dn: {epochs: 30000}}
+evaluation: {runs: 1000}
+sweep:
+  failure:
+    - {predeployment: 0.2}
+    - {in_execution: 0.04}
+  robots.count: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15]
+  algorithm:
+    - {v2dn: {epochs: 30000}}
+    - {vdn: {epochs: 30000}}
+    - fhpe
