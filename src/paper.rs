@@ -318,24 +318,26 @@ pub fn compare(files: &[impl AsRef<Path>], floor: Option<&Path>) -> anyhow::Resu
                 unplaced += 1;
                 continue;
             };
-            if !algos.iter().any(|a| a == alg) {
-                algos.push(alg.to_string());
+            for (column, value, ci) in columns(c, alg, key.0, value, ci) {
+                if !algos.contains(&column) {
+                    algos.push(column.clone());
+                }
+                let e = ours
+                    .entry(key.clone())
+                    .or_default()
+                    .entry(column)
+                    .or_insert(Ours {
+                        values: Vec::new(),
+                        ci: None,
+                    });
+                e.values.push(value);
+                // the widest interval of the values (a mean with any Monte Carlo
+                // value in it is not exact)
+                e.ci = match (e.ci, ci) {
+                    (Some(a), Some(b)) => Some(a.max(b)),
+                    (a, b) => a.or(b),
+                };
             }
-            let e = ours
-                .entry(key)
-                .or_default()
-                .entry(alg.to_string())
-                .or_insert(Ours {
-                    values: Vec::new(),
-                    ci: None,
-                });
-            e.values.push(value);
-            // the widest interval of the values (a mean with any Monte Carlo
-            // value in it is not exact)
-            e.ci = match (e.ci, ci) {
-                (Some(a), Some(b)) => Some(a.max(b)),
-                (a, b) => a.or(b),
-            };
         }
     }
     let mut out = String::new();
@@ -358,11 +360,14 @@ pub fn compare(files: &[impl AsRef<Path>], floor: Option<&Path>) -> anyhow::Resu
             .iter()
             .filter(|a| ours_in_table(&ours, table, a))
             .collect();
-        let paper_cols: Vec<&String> = cols
-            .iter()
-            .copied()
-            .filter(|a| paper.contains_key(*a))
-            .collect();
+        let mut paper_cols: Vec<&String> = Vec::new();
+        for a in &cols {
+            if let Some((name, _)) = paper.get_key_value(base_name(a)) {
+                if !paper_cols.contains(&name) {
+                    paper_cols.push(name);
+                }
+            }
+        }
         if current != Some(table) {
             current = Some(table);
             let _ = writeln!(out, "\n### {}\n", table.title());
@@ -443,6 +448,35 @@ fn verdict(figures: &[(f64, Option<f64>)], best: f64, larger_is_better: bool) ->
     } else {
         "no"
     }
+}
+
+/// The columns a cell fills: its algorithm's figure; under test-time
+/// exploration (`test_epsilon`) that Monte Carlo figure as `ALG eps=E` and the
+/// same policy's greedy exact figure (`greedy_exact_*`) as `ALG greedy`.
+fn columns(
+    c: &serde_json::Value,
+    alg: &str,
+    table: Table,
+    value: f64,
+    ci: Option<f64>,
+) -> Vec<(String, f64, Option<f64>)> {
+    let Some(eps) = c.get("test_epsilon").and_then(serde_json::Value::as_f64) else {
+        return vec![(alg.to_string(), value, ci)];
+    };
+    let mut out = vec![(format!("{alg} eps={eps}"), value, ci)];
+    let greedy = match table {
+        Table::MultiTarget(_) => "greedy_exact_mean_targets_captured",
+        _ => "greedy_exact_resiliency_score",
+    };
+    if let Some(g) = c.get(greedy).and_then(serde_json::Value::as_f64) {
+        out.push((format!("{alg} greedy"), g, None));
+    }
+    out
+}
+
+/// The algorithm of a column (`v2dn` of `v2dn eps=0.1`).
+fn base_name(column: &str) -> &str {
+    column.split(' ').next().unwrap_or(column)
 }
 
 fn ours_in_table(ours: &BTreeMap<Key, BTreeMap<String, Ours>>, table: Table, alg: &str) -> bool {
@@ -634,6 +668,29 @@ mod tests {
         );
         assert!(!dir.join(".doc.md.partial").exists());
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn an_exploring_cell_fills_its_monte_carlo_and_its_greedy_column() {
+        let dir = std::env::temp_dir().join(format!("rmures-eps-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("results.json");
+        let cells = serde_json::json!({"cells": [{"algorithm": "v2dn", "graph": "museum",
+            "robots": 3, "targets": 1, "t_max": 140, "rho_pre": 0.1, "rho_exec": 0.0,
+            "target_motion": "random_walk", "resiliency_score": 0.25, "ci95_half_width": 2.8,
+            "exact_resiliency_score": null, "test_epsilon": 0.1,
+            "greedy_exact_resiliency_score": 0.2}]});
+        std::fs::write(&f, cells.to_string()).unwrap();
+        let out = compare(&[&f], None).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(
+            out.contains("| v2dn eps=0.1 | v2dn greedy | paper v2dn |"),
+            "{out}"
+        );
+        assert!(
+            out.contains("| MUSEUM | 3 | 0.1 | 0.250 ±0.020 | 0.200 | 0.169 |"),
+            "{out}"
+        );
     }
 
     #[test]
