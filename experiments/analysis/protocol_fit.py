@@ -3,7 +3,8 @@
 
 For every run directory given, matches its cells to the paper's Table II or
 III (src/paper/figures.yaml) by graph, N and rho (a schedule by its column)
-and prints, per run group and column, the number of cells, the mean of
+and prints, per run group, column and graph (and all cells), a markdown
+row: the number of cells, the most seeds per cell, the mean of
 ours - paper and the mean |ours - paper|. Columns are the algorithm, and for
 cells with test-time exploration both `ALG eps=E` (Monte Carlo) and
 `ALG greedy` (the same training's exact figure). Training seeds of one group
@@ -71,10 +72,16 @@ def main():
         cols = defaultdict(list)
         for (col, cid), vs in per.items():
             if paper[(col, cid)] is not None:
-                cols[col].append(sum(vs) / len(vs) - paper[(col, cid)])
-        for col, diffs in sorted(cols.items()):
+                d = sum(vs) / len(vs) - paper[(col, cid)]
+                cols[(col, "all")].append(d)
+                cols[(col, cid[0].upper())].append(d)
+        for (col, graph), diffs in sorted(cols.items()):
             n = len(diffs)
-            print(f"| {group} | {col} | {n} | {sum(diffs) / n:+.3f} | {sum(abs(x) for x in diffs) / n:.3f} |")
+            seeds = max(len(vs) for (c, _), vs in per.items() if c == col)
+            print(
+                f"| {group} | {col} | {graph} | {n} | {seeds} | {sum(diffs) / n:+.3f} "
+                f"| {sum(abs(x) for x in diffs) / n:.3f} |"
+            )
 
 
 if __name__ == "__main__":
