@@ -252,3 +252,36 @@ sweep:
     assert!(e.contains("must be a list of 3 values"), "{e}");
     assert!(e.contains("issue16.yaml:9"), "{e}");
 }
+
+/// `rmures eval` of a learner's weights under exploration scores the same
+/// policy as the run that trained it: the same Monte Carlo figure, and the
+/// greedy exact figure beside it.
+#[test]
+fn evaluating_weights_with_epsilon_matches_the_training_run() {
+    let one = "
+seed: 4
+graph: {grid: {width: 3, height: 3}}
+robots: {count: 2}
+failure: {predeployment: 0.2}
+horizon: 10
+algorithm: {v2dn: {epochs: 200, hidden: 8}}
+evaluation: {runs: 2000, epsilon: 0.2}
+";
+    let exp = load(one, &[]).unwrap();
+    let out = runner::run(&exp, &RunOptions::default(), &()).unwrap();
+    let (_, w) = out
+        .artifacts
+        .iter()
+        .find(|(_, a)| a.file_name == "weights.json")
+        .unwrap();
+    let weights =
+        rmures::algo::LearnerWeights::from_json(std::str::from_utf8(&w.contents).unwrap()).unwrap();
+    let ev = runner::eval_weights(&exp, &weights, &RunOptions::default(), &()).unwrap();
+    let (a, b) = (&out.cells[0], &ev.cells[0]);
+    assert_eq!(a.mean_capture_time, b.mean_capture_time);
+    assert_eq!(b.test_epsilon, Some(0.2));
+    assert_eq!(
+        a.extras["greedy_exact_resiliency_score"],
+        b.extras["greedy_exact_resiliency_score"]
+    );
+}
