@@ -33,6 +33,7 @@ use super::checks;
 use super::distribution::{cross_entropy, mixture, mixture_logit_gradient, HeadScratch, Support};
 use super::encoder::HistoryEncoder;
 use super::episode::{Actor, EpisodeCollector, Rewards, Trajectory};
+use super::greedy_policy::GreedyNets;
 use super::replay::Replay;
 use super::training::json_f64;
 use super::training::TrainingLog;
@@ -722,11 +723,15 @@ impl<K: Kind> Algorithm for CategoricalLearner<K> {
         }
         let mut paths = greedy;
         pad_paths(&mut paths, s.t_max);
+        // the same greedy policy, deciding from the robots' real histories
+        // (what test-time exploration wraps); exact figures from its paths
+        let nets = model.nets.clone();
+        let policy = GreedyNets::new(nets, model.encoder, s).categorical(model.support);
         Ok(Prepared {
-            policy: Policy::FixedPaths(paths),
+            policy: Policy::Controller(Box::new(policy)),
             extras,
             artifacts,
-            exact_stand_in: None,
+            exact_stand_in: Some(paths),
         })
     }
 }

@@ -10,6 +10,7 @@
 //! one network evaluation per candidate move. Without exploration it moves
 //! exactly along the greedy paths, so Monte Carlo gives the same episodes.
 
+use super::distribution::{HeadScratch, Support};
 use super::encoder::HistoryEncoder;
 use crate::graph::{Graph, NodeId};
 use crate::model::Scenario;
@@ -24,6 +25,9 @@ pub struct GreedyNets {
     encoder: HistoryEncoder,
     graph: Arc<Graph>,
     starts: Vec<NodeId>,
+    /// A categorical head's support: robots then move to the least
+    /// expected cost-to-go instead of the largest output.
+    support: Option<Support>,
 }
 
 impl GreedyNets {
@@ -34,7 +38,15 @@ impl GreedyNets {
             encoder,
             graph: s.graph.clone(),
             starts: s.starts.clone(),
+            support: None,
         }
+    }
+
+    /// The greedy (least `E[Z]`) policy of categorical heads on `support`
+    /// (`pd_fac`, `drl_searcher`).
+    pub fn categorical(mut self, support: Support) -> Self {
+        self.support = Some(support);
+        self
     }
 }
 
@@ -44,7 +56,11 @@ impl ControllerFactory for GreedyNets {
         for (net, &p0) in self.nets.iter().zip(&self.starts) {
             self.encoder.start(net, p0, &mut z);
         }
-        Box::new(GreedyController { policy: self, z })
+        Box::new(GreedyController {
+            policy: self,
+            z,
+            sc: HeadScratch::default(),
+        })
     }
     fn is_deterministic(&self) -> bool {
         true
@@ -54,6 +70,7 @@ impl ControllerFactory for GreedyNets {
 struct GreedyController<'p> {
     policy: &'p GreedyNets,
     z: Vec<f64>,
+    sc: HeadScratch,
 }
 
 impl Controller for GreedyController<'_> {
@@ -66,7 +83,20 @@ impl Controller for GreedyController<'_> {
                 // the robot's own node at t - 1 joins its history
                 pol.encoder.advance(net, positions[i], zi);
             }
-            next[i] = pol.encoder.greedy(net, &pol.graph, positions[i], zi).0;
+            next[i] = match &pol.support {
+                None => pol.encoder.greedy(net, &pol.graph, positions[i], zi).0,
+                Some(sup) => {
+                    sup.greedy(
+                        &pol.encoder,
+                        net,
+                        &pol.graph,
+                        positions[i],
+                        zi,
+                        &mut self.sc,
+                    )
+                    .0
+                }
+            };
         }
     }
 }

@@ -176,7 +176,11 @@ impl LearnerWeights {
         self.greedy_paths(s)?;
         let n = s.num_nodes();
         let encoder = HistoryEncoder { n, beta: self.beta };
-        Ok(GreedyNets::new(self.networks(n)?, encoder, s))
+        let greedy = GreedyNets::new(self.networks(n)?, encoder, s);
+        Ok(match self.support {
+            None => greedy,
+            Some(sup) => greedy.categorical(sup),
+        })
     }
 
     /// What results.json says the evaluated policy is.

@@ -260,11 +260,21 @@ impl SharedPlanners {
 /// learner: everything of the scenario but its failure model (graph, target
 /// model, starts, capture rule, horizon) and its parameters.
 pub fn failure_blind_key(name: &str, s: &Scenario, params: &impl std::fmt::Debug) -> String {
+    let t = &s.target;
+    // the target as its derived Debug wrote it before `training_start`
+    // existed (so keys, and the streams learners draw from them, stay), with
+    // the training start appended when there is one
+    let mut target = format!(
+        "TargetModel {{ start: {:?}, start_cdf: {:?}, motion: {:?}, count: {:?}, matrix_cdf: {:?} }}",
+        t.start, t.start_cdf, t.motion, t.count, t.matrix_cdf
+    );
+    if let Some(ts) = &t.training_start {
+        target += &format!(" training_start: {ts:?}");
+    }
     format!(
-        "{name}|{}|{:?}|{:?}|{:?}|{:?}|{}|{params:?}",
+        "{name}|{}|{:?}|{target}|{:?}|{:?}|{}|{params:?}",
         s.graph.name(),
         s.graph.edges(),
-        s.target,
         s.starts,
         s.capture,
         s.t_max
