@@ -11,8 +11,8 @@
 # beyond this run's time budget; the planners' scaling is another issue);
 # milp (needs the `milp` build; one MILP per step and robot team of 15);
 # ce_pg, msac_searcher (fit, but outside this run's time budget: add them
-# with --set 'sweep.algorithm=[...]'); pd_fac, drl_searcher (not in the
-# registry yet); optimal_paths (tiny instances only).
+# with --set 'sweep.algorithm=[...]'); pd_fac, drl_searcher (the same: add them the
+# same way); optimal_paths (tiny instances only).
 # Exact figures: for the greedy learners' fixed paths (n 2^N numbers per
 # step: up to 3.3 M at N = 15) and FHPE under pre-deployment failures
 # (2^N alive-set rollouts); skipped with a reason where too large.

@@ -15,8 +15,8 @@
 # resilient_planner. Not here: adaptive_planner (re-plans a single
 # target's belief; it refuses several targets); milp (needs the `milp`
 # build, and in-execution cells need Monte Carlo with one solve every five
-# steps: beyond this run's budget); pd_fac, drl_searcher (not in the
-# registry yet); optimal_paths (tiny instances only).
+# steps: beyond this run's budget); pd_fac, drl_searcher (they learn the steps until
+# a capture, so they refuse several targets); optimal_paths (tiny instances only).
 #   cargo run --release -- run experiments/table4.yaml --out docs/results/table4
 #   (one algorithm: --set 'sweep.algorithm=[fhpe]')
 name: table4

@@ -10,10 +10,11 @@
 # Learners train against the reactive target; V2DN under the cell's
 # failures, the others without. The planners' belief models the target as
 # a random walk (they cannot know the reactive rule's future inputs).
-# Algorithms: v2dn (the paper's column), vdn, ce_pg, msac_searcher, fhpe,
+# Algorithms: v2dn (the paper's column), vdn, ce_pg, msac_searcher, pd_fac,
+# drl_searcher, fhpe,
 # resilient_planner, adaptive_planner. Not here: milp (needs the `milp`
 # build, and in-execution cells need Monte Carlo; beyond this run's
-# budget); pd_fac, drl_searcher (not in the registry yet); optimal_paths.
+# budget); optimal_paths.
 #   cargo run --release -- run experiments/table5.yaml --out docs/results/table5
 name: table5
 seed: 1
@@ -40,6 +41,8 @@ sweep:
     - {vdn: {epochs: 30000}}
     - {ce_pg: {epochs: 30000}}
     - {msac_searcher: {epochs: 30000}}
+    - {pd_fac: {epochs: 30000}}
+    - {drl_searcher: {epochs: 30000}}
     - fhpe
     - resilient_planner
     - adaptive_planner

@@ -14,8 +14,7 @@
 #   `greedy_exact_resiliency_score`, from the same training).
 # Everything else is the paper's text: random walk, t_max = 2n, 1000 runs,
 # the paper's learner settings (30000 epochs, docs/learners.md).
-# Not here: milp (table2_milp.yaml); pd_fac and drl_searcher (not in the
-# registry yet: add them to the algorithm list when they are); optimal_paths
+# Not here: milp (table2_milp.yaml); optimal_paths
 # (tiny instances only); random_walk and fixed_paths (not paper columns).
 # The depot, start nodes and graph vary together (a joint sweep key).
 # Regenerate (3 training seeds, learners with epsilon = 0.1 and greedy):
@@ -44,6 +43,8 @@ sweep:
     - {vdn: {epochs: 30000}}
     - {ce_pg: {epochs: 30000}}
     - {msac_searcher: {epochs: 30000}}
+    - {pd_fac: {epochs: 30000}}
+    - {drl_searcher: {epochs: 30000}}
     - fhpe
     - resilient_planner
     - adaptive_planner

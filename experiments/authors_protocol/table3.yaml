@@ -8,8 +8,7 @@
 # column rho = 0.04 / 0.06 / 0.08, so team size and schedule vary together.
 # V2DN trains under the schedule; VDN, CE-PG and mSAC-Searcher without
 # failures (the paper's main tables).
-# Not here: milp (table3_milp.yaml); pd_fac, drl_searcher (not in the
-# registry yet); optimal_paths (tiny instances only).
+# Not here: milp (table3_milp.yaml); optimal_paths (tiny instances only).
 # Regenerate: scripts/regenerate-authors-protocol-results table3
 name: authors_table3
 seed: 1
@@ -43,6 +42,8 @@ sweep:
     - {vdn: {epochs: 30000}}
     - {ce_pg: {epochs: 30000}}
     - {msac_searcher: {epochs: 30000}}
+    - {pd_fac: {epochs: 30000}}
+    - {drl_searcher: {epochs: 30000}}
     - fhpe
     - resilient_planner
     - adaptive_planner
