@@ -35,17 +35,15 @@ use super::encoder::HistoryEncoder;
 use super::episode::{Actor, EpisodeCollector, Rewards, Trajectory};
 use super::greedy_policy::GreedyNets;
 use super::replay::Replay;
-use super::training::json_f64;
 use super::training::TrainingLog;
 use super::weights::LearnerWeights;
 use crate::algo::algorithm::report_epochs;
-use crate::algo::algorithm::Artifact;
 use crate::algo::PrepareContext;
 use crate::algo::{Algorithm, ParamProblems, Prepared};
 use crate::graph::{Graph, NodeId};
 use crate::model::{FailureModel, Scenario};
 use crate::nn::{clip_grad_norm, Mlp, Optimizer, OptimizerKind};
-use crate::policy::{pad_paths, paths_to_json, Policy};
+use crate::policy::{pad_paths, Policy};
 use crate::rng::{below, stream, unit_f64, Purpose};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -695,32 +693,16 @@ impl<K: Kind> Algorithm for CategoricalLearner<K> {
             model
                 .support
                 .greedy_paths(&model.encoder, &model.nets, &s.graph, &s.starts, s.t_max);
-        let mut extras = serde_json::Map::new();
-        extras.insert("greedy_paths".into(), paths_to_json(s, &greedy));
-        extras.insert("epochs".into(), p.epochs.into());
-        let tail = model.log.tail_means();
-        extras.insert(
-            format!("final_{}", model.log.metric_name),
-            json_f64(tail.metric),
-        );
-        extras.insert("final_return".into(), json_f64(tail.ret));
-        extras.insert("train_failures".into(), p.train_failures.into());
+        let mut extras = model.log.extras(s, &greedy, p.epochs, p.train_failures);
         extras.insert(
             "test_policy".into(),
             "greedy: each robot moves to the node of least expected cost-to-go".into(),
         );
-        let mut artifacts = vec![Artifact {
-            file_name: "learning_curve.csv".into(),
-            contents: model.log.curve_csv(p.curve_every).into_bytes(),
-        }];
-        if p.save_weights {
-            let w = LearnerWeights::new(K::NAME, s, model.encoder, 1.0, &model.nets)
-                .categorical(model.support);
-            artifacts.push(Artifact {
-                file_name: "weights.json".into(),
-                contents: serde_json::to_vec(&w)?,
-            });
-        }
+        let weights = p.save_weights.then(|| {
+            LearnerWeights::new(K::NAME, s, model.encoder, 1.0, &model.nets)
+                .categorical(model.support)
+        });
+        let artifacts = model.log.artifacts(p.curve_every, weights.as_ref())?;
         let mut paths = greedy;
         pad_paths(&mut paths, s.t_max);
         // the same greedy policy, deciding from the robots' real histories

@@ -6,13 +6,13 @@
 //! such a learner hands the runner ([`TrainedPolicies::prepared`]).
 
 use super::encoder::HistoryEncoder;
-use super::training::{json_f64, TrainingLog};
+use super::training::TrainingLog;
 use super::weights::LearnerWeights;
-use crate::algo::{Artifact, Prepared};
+use crate::algo::Prepared;
 use crate::graph::{Graph, NodeId};
 use crate::model::Scenario;
 use crate::nn::{softmax, Mlp};
-use crate::policy::{pad_paths, paths_to_json, Controller, ControllerFactory, Policy};
+use crate::policy::{pad_paths, Controller, ControllerFactory, Policy};
 use crate::rng::unit_f64;
 use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
@@ -127,28 +127,14 @@ impl TrainedPolicies {
         let greedy = self
             .encoder
             .greedy_paths(&self.nets, &s.graph, &s.starts, s.t_max);
-        let mut extras = serde_json::Map::new();
-        extras.insert("greedy_paths".into(), paths_to_json(s, &greedy));
-        extras.insert("epochs".into(), self.epochs.into());
-        let tail = self.log.tail_means();
-        extras.insert(
-            format!("final_{}", self.log.metric_name),
-            json_f64(tail.metric),
-        );
-        extras.insert("final_return".into(), json_f64(tail.ret));
-        extras.insert("train_failures".into(), self.train_failures.into());
+        let mut extras = self
+            .log
+            .extras(s, &greedy, self.epochs, self.train_failures);
         extras.insert("test_policy".into(), self.test_policy.into());
-        let mut artifacts = vec![Artifact {
-            file_name: "learning_curve.csv".into(),
-            contents: self.log.curve_csv(self.curve_every).into_bytes(),
-        }];
-        if self.save_weights {
-            let w = LearnerWeights::new(self.name, s, self.encoder, 1.0, &self.nets);
-            artifacts.push(Artifact {
-                file_name: "weights.json".into(),
-                contents: serde_json::to_vec(&w)?,
-            });
-        }
+        let weights = self
+            .save_weights
+            .then(|| LearnerWeights::new(self.name, s, self.encoder, 1.0, &self.nets));
+        let artifacts = self.log.artifacts(self.curve_every, weights.as_ref())?;
         let mut stand_in = greedy;
         pad_paths(&mut stand_in, s.t_max);
         let sampled = SoftmaxPolicy::new(self.nets, self.encoder, s);

@@ -2,6 +2,11 @@
 //! their tail means (results.json's `final_*` figures) and the learning-curve
 //! CSV (block means), the same for every learner.
 
+use super::weights::LearnerWeights;
+use crate::algo::algorithm::Artifact;
+use crate::graph::NodeId;
+use crate::model::Scenario;
+use crate::policy::paths_to_json;
 use std::fmt::Write as _;
 
 /// A float for results.json (`null` if not finite).
@@ -89,5 +94,47 @@ impl TrainingLog {
     /// Total robot-steps.
     pub fn total_robot_steps(&self) -> u64 {
         self.robot_steps.iter().map(|&x| x as u64).sum()
+    }
+}
+
+impl TrainingLog {
+    /// results.json's training figures of a learner, in this order:
+    /// `greedy_paths`, `epochs`, `final_<metric>`, `final_return`,
+    /// `train_failures` (a learner appends its own after them).
+    pub fn extras(
+        &self,
+        s: &Scenario,
+        greedy: &[Vec<NodeId>],
+        epochs: u64,
+        train_failures: bool,
+    ) -> serde_json::Map<String, serde_json::Value> {
+        let mut extras = serde_json::Map::new();
+        extras.insert("greedy_paths".into(), paths_to_json(s, greedy));
+        extras.insert("epochs".into(), epochs.into());
+        let tail = self.tail_means();
+        extras.insert(format!("final_{}", self.metric_name), json_f64(tail.metric));
+        extras.insert("final_return".into(), json_f64(tail.ret));
+        extras.insert("train_failures".into(), train_failures.into());
+        extras
+    }
+
+    /// A learner's artefacts: the learning curve (blocks of `curve_every`)
+    /// and, if given, the weights.
+    pub fn artifacts(
+        &self,
+        curve_every: u64,
+        weights: Option<&LearnerWeights>,
+    ) -> anyhow::Result<Vec<Artifact>> {
+        let mut artifacts = vec![Artifact {
+            file_name: "learning_curve.csv".into(),
+            contents: self.curve_csv(curve_every).into_bytes(),
+        }];
+        if let Some(w) = weights {
+            artifacts.push(Artifact {
+                file_name: "weights.json".into(),
+                contents: serde_json::to_vec(w)?,
+            });
+        }
+        Ok(artifacts)
     }
 }

@@ -40,11 +40,11 @@ use super::greedy_policy::GreedyNets;
 use super::training::{json_f64, TrainingLog};
 use super::weights::LearnerWeights;
 use crate::algo::algorithm::report_epochs;
-use crate::algo::{Algorithm, Artifact, ParamProblems, PrepareContext, Prepared};
+use crate::algo::{Algorithm, ParamProblems, PrepareContext, Prepared};
 use crate::graph::{Graph, NodeId};
 use crate::model::{FailureModel, Scenario};
 use crate::nn::{clip_grad_norm, Mlp, Optimizer, OptimizerKind, TeamMixer};
-use crate::policy::{pad_paths, paths_to_json, Policy};
+use crate::policy::{pad_paths, Policy};
 use crate::rng::{below, stream, Bernoulli, Purpose};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -192,28 +192,14 @@ impl Algorithm for LearnerAlgorithm {
         let mut tr = Trainer::new(s, &self.params, self.mixer(), self.train_failures(), ctx);
         let log = tr.train();
         let paths_raw = tr.greedy_paths();
-        let mut extras = serde_json::Map::new();
-        extras.insert("greedy_paths".into(), paths_to_json(s, &paths_raw));
-        extras.insert("epochs".into(), self.params.epochs.into());
-        let tail = log.tail_means();
-        extras.insert("final_mean_squared_td_error".into(), json_f64(tail.metric));
-        extras.insert("final_return".into(), json_f64(tail.ret));
-        extras.insert("train_failures".into(), self.train_failures().into());
+        let mut extras = log.extras(s, &paths_raw, self.params.epochs, self.train_failures());
         if self.v2dn {
             extras.insert("temperature".into(), json_f64(self.params.temperature));
         }
-        let mut artifacts = vec![Artifact {
-            file_name: "learning_curve.csv".into(),
-            contents: log.curve_csv(self.params.curve_every).into_bytes(),
-        }];
-        if self.params.save_weights {
-            let w =
-                LearnerWeights::new(self.name(), s, tr.encoder, tr.mixer.temperature(), &tr.nets);
-            artifacts.push(Artifact {
-                file_name: "weights.json".into(),
-                contents: serde_json::to_vec(&w)?,
-            });
-        }
+        let weights = self.params.save_weights.then(|| {
+            LearnerWeights::new(self.name(), s, tr.encoder, tr.mixer.temperature(), &tr.nets)
+        });
+        let artifacts = log.artifacts(self.params.curve_every, weights.as_ref())?;
         let mut paths = paths_raw;
         pad_paths(&mut paths, s.t_max);
         // the same greedy policy, deciding from the robots' real histories
