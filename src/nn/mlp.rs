@@ -436,22 +436,13 @@ impl Mlp {
         for (gb, &g) in grad[w2_end..w2_end + o].iter_mut().zip(go) {
             *gb += g;
         }
-        for u in 0..h {
-            let a = pre[u];
-            if a > 0.0 {
-                let at = b1_end + u * o;
-                let mut d = 0.0;
-                for ((gw, &w), &g) in grad[at..at + o]
-                    .iter_mut()
-                    .zip(&self.params[at..at + o])
-                    .zip(go)
-                {
-                    *gw += g * a;
-                    d += g * w;
-                }
-                dpre[u] = d;
-            }
-        }
+        second_layer_backward(
+            &self.params[b1_end..w2_end],
+            &pre[..h],
+            &go[..o],
+            &mut grad[b1_end..w2_end],
+            dpre,
+        );
         for (gb, &d) in grad[w1_end..b1_end].iter_mut().zip(dpre.iter()) {
             *gb += d;
         }
@@ -582,12 +573,46 @@ impl Mlp {
     }
 }
 
-/// `out = b2 + W2 act` for the unit-major `W2` (one row of `out.len()`
-/// weights per hidden unit), adding the rows of the active units (`act_u >
-/// 0`) in unit order: contiguous, vectorisable, and the same sum on every
-/// machine.
-#[inline]
-fn second_layer(w2: &[f64], b2: &[f64], act: &[f64], out: &mut [f64]) {
+super::simd::avx2_dispatch!(
+    /// `out = b2 + W2 act` for the unit-major `W2` (one row of `out.len()`
+    /// weights per hidden unit), adding the rows of the active units
+    /// (`act_u > 0`) in unit order: contiguous, vectorisable, and the same
+    /// sum on every machine.
+    fn second_layer(w2: &[f64], b2: &[f64], act: &[f64], out: &mut [f64]) => second_layer_body
+);
+
+super::simd::avx2_dispatch!(
+    /// The backward pass of [`second_layer`] from the pre-activations `pre`
+    /// and the output gradient `go`: `dW2 += go act^T` into `gw2` and
+    /// `dpre_u = sum_k go_k W2[u, k]` (in output order) for every active
+    /// unit (`dpre` is zero elsewhere on entry).
+    fn second_layer_backward(w2: &[f64], pre: &[f64], go: &[f64], gw2: &mut [f64], dpre: &mut [f64]) => second_layer_backward_body
+);
+
+#[inline(always)]
+fn second_layer_backward_body(
+    w2: &[f64],
+    pre: &[f64],
+    go: &[f64],
+    gw2: &mut [f64],
+    dpre: &mut [f64],
+) {
+    let o = go.len();
+    for (u, &a) in pre.iter().enumerate() {
+        if a > 0.0 {
+            let at = u * o;
+            let mut d = 0.0;
+            for ((gw, &w), &g) in gw2[at..at + o].iter_mut().zip(&w2[at..at + o]).zip(go) {
+                *gw += g * a;
+                d += g * w;
+            }
+            dpre[u] = d;
+        }
+    }
+}
+
+#[inline(always)]
+fn second_layer_body(w2: &[f64], b2: &[f64], act: &[f64], out: &mut [f64]) {
     let o = out.len();
     out.copy_from_slice(&b2[..o]);
     for (u, &a) in act.iter().enumerate() {
@@ -634,6 +659,33 @@ pub(crate) mod tests {
             *p = uniform_sym(&mut rng, 1.0);
         }
         net
+    }
+
+    proptest! {
+        /// The AVX2 copies of the second layer's loops give the same bits
+        /// as the portable ones (on a CPU without AVX2 both are portable).
+        #[test]
+        fn avx2_second_layer_is_bit_identical_to_the_portable_one(
+            hidden in 1usize..70,
+            output in 1usize..60,
+            seed in any::<u64>(),
+        ) {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let mut v = |len: usize| -> Vec<f64> {
+                (0..len).map(|_| crate::rng::unit_f64(&mut rng) * 2.0 - 1.0).collect()
+            };
+            let (w2, b2, act, go) = (v(hidden * output), v(output), v(hidden), v(output));
+            let (mut a, mut b) = (vec![0.0; output], vec![0.0; output]);
+            second_layer(&w2, &b2, &act, &mut a);
+            second_layer_body(&w2, &b2, &act, &mut b);
+            prop_assert_eq!(a.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), b.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+            let (mut ga, mut gb) = (v(hidden * output), Vec::new());
+            gb.clone_from(&ga);
+            let (mut da, mut db) = (vec![0.0; hidden], vec![0.0; hidden]);
+            second_layer_backward(&w2, &act, &go, &mut ga, &mut da);
+            second_layer_backward_body(&w2, &act, &go, &mut gb, &mut db);
+            prop_assert_eq!(ga.iter().chain(&da).map(|x| x.to_bits()).collect::<Vec<_>>(), gb.iter().chain(&db).map(|x| x.to_bits()).collect::<Vec<_>>());
+        }
     }
 
     proptest! {

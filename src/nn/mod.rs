@@ -13,12 +13,14 @@
 //!   first-layer projection that makes one Q value cost `O(hidden)`.
 //! * [`mixer`]: sum (VDN) and log-sum-exp mixing with their derivatives.
 //! * [`optim`]: SGD, Adam and gradient-norm clipping.
+//! * [`simd`]: hot loops compiled for AVX2 when the CPU has it (same bits).
 //!
 //! Everything is `f64` and deterministic given the seeded RNG.
 
 pub mod mixer;
 pub mod mlp;
 pub mod optim;
+pub mod simd;
 
 pub use mixer::{softmax, Mixer, TeamMixer};
 pub use mlp::{Mlp, MlpCache};

@@ -302,23 +302,45 @@ impl<'a> CategoricalTrainer<'a> {
         self.support.predict(&self.encoder, net, &z, dest, sc)
     }
 
-    /// Robot `i`'s double-DQN next distribution at the end of `path`: its
-    /// online network picks the move of least `E[Z]`, its target network
-    /// gives that move's distribution (into `out`).
-    fn next_distribution(&self, i: usize, path: &[NodeId], out: &mut Vec<f64>) {
-        let mut sc = HeadScratch::default();
-        let mut z = Vec::new();
-        self.encoder.project_path(&self.nets[i], path, &mut z);
-        let from = *path.last().expect("a path");
-        let (a, _) = self.support.greedy(
-            &self.encoder,
-            &self.nets[i],
-            &self.s.graph,
-            from,
-            &z,
-            &mut sc,
-        );
-        self.predict(&self.targets[i], path, a, &mut sc);
+    /// Every robot's online history projection at transition `k` (its path
+    /// up to step `k`; empty for a robot that does not act then): computed
+    /// once per transition and shared by its prediction and its next
+    /// distribution ([`HistoryEncoder::advance`] performs the same
+    /// operations as projecting the longer path from scratch).
+    fn online_projections(&self, traj: &Trajectory, k: usize) -> Vec<Vec<f64>> {
+        (0..traj.len.len())
+            .map(|i| {
+                let mut z = Vec::new();
+                if traj.len[i] > k {
+                    self.encoder
+                        .project_path(&self.nets[i], &traj.pos[i][..=k], &mut z);
+                }
+                z
+            })
+            .collect()
+    }
+
+    /// Robot `i`'s double-DQN next distribution after transition `k` (at
+    /// the end of its path up to step `k + 1`; `zk` its online projection
+    /// at step `k`): its online network picks the move of least `E[Z]`, its
+    /// target network gives that move's distribution (into `out`).
+    fn next_distribution(
+        &self,
+        traj: &Trajectory,
+        i: usize,
+        k: usize,
+        zk: &[f64],
+        sc: &mut HeadScratch,
+        out: &mut Vec<f64>,
+    ) {
+        let path = &traj.pos[i][..=k + 1];
+        let from = path[k + 1];
+        let mut z = zk.to_vec();
+        self.encoder.advance(&self.nets[i], from, &mut z);
+        let (a, _) = self
+            .support
+            .greedy(&self.encoder, &self.nets[i], &self.s.graph, from, &z, sc);
+        self.predict(&self.targets[i], path, a, sc);
         out.clear();
         out.extend_from_slice(&sc.probs);
     }
@@ -350,6 +372,12 @@ impl<'a> CategoricalTrainer<'a> {
     /// [`Mixing::Mixture`], one per acting robot (in robot order) for
     /// [`Mixing::Independent`].
     pub fn targets_of(&self, traj: &Trajectory, k: usize) -> Vec<Vec<f64>> {
+        self.targets_with(traj, k, &self.online_projections(traj, k))
+    }
+
+    /// [`CategoricalTrainer::targets_of`] from the transition's online
+    /// projections ([`CategoricalTrainer::online_projections`]).
+    fn targets_with(&self, traj: &Trajectory, k: usize, zs: &[Vec<f64>]) -> Vec<Vec<f64>> {
         let atoms = self.support.atoms;
         let at_v_max = || {
             let mut m = vec![0.0; atoms];
@@ -368,6 +396,7 @@ impl<'a> CategoricalTrainer<'a> {
             }
         };
         let mut next = Vec::new();
+        let mut sc = HeadScratch::default();
         let mut m = vec![0.0; atoms];
         match self.c.mixing {
             Mixing::Mixture => {
@@ -382,7 +411,7 @@ impl<'a> CategoricalTrainer<'a> {
                 let w = 1.0 / team.len() as f64;
                 let mut mix = vec![0.0; atoms];
                 for &j in &team {
-                    self.next_distribution(j, &traj.pos[j][..=k + 1], &mut next);
+                    self.next_distribution(traj, j, k, &zs[j], &mut sc, &mut next);
                     mix.iter_mut().zip(&next).for_each(|(x, &p)| *x += w * p);
                 }
                 self.support.bellman_target(1.0, false, &mix, &mut m);
@@ -397,7 +426,7 @@ impl<'a> CategoricalTrainer<'a> {
                     } else if !next_team(i) {
                         return at_v_max();
                     } else {
-                        self.next_distribution(i, &traj.pos[i][..=k + 1], &mut next);
+                        self.next_distribution(traj, i, k, &zs[i], &mut sc, &mut next);
                         self.support.bellman_target(cost, false, &next, &mut m);
                     }
                     m.clone()
@@ -406,13 +435,20 @@ impl<'a> CategoricalTrainer<'a> {
         }
     }
 
-    /// Every acting robot's online prediction at transition `k`.
-    fn predictions(&self, traj: &Trajectory, k: usize) -> Vec<Prediction> {
+    /// Every acting robot's online prediction at transition `k`, from the
+    /// transition's online projections.
+    fn predictions(&self, traj: &Trajectory, k: usize, zs: &[Vec<f64>]) -> Vec<Prediction> {
         let mut sc = HeadScratch::default();
         Self::acting(traj, k)
             .into_iter()
             .map(|i| {
-                self.predict(&self.nets[i], &traj.pos[i][..=k], traj.dest(i, k), &mut sc);
+                self.support.predict(
+                    &self.encoder,
+                    &self.nets[i],
+                    &zs[i],
+                    traj.dest(i, k),
+                    &mut sc,
+                );
                 Prediction {
                     robot: i,
                     probs: sc.probs.clone(),
@@ -427,7 +463,7 @@ impl<'a> CategoricalTrainer<'a> {
     pub fn loss(&self, batch: &[Item], m: &[Vec<Vec<f64>>]) -> f64 {
         let mut total = 0.0;
         for ((traj, k), mk) in batch.iter().zip(m) {
-            let preds = self.predictions(traj, *k);
+            let preds = self.predictions(traj, *k, &self.online_projections(traj, *k));
             total += self.item_loss(&preds, mk, None);
         }
         total / batch.len() as f64
@@ -475,6 +511,22 @@ impl<'a> CategoricalTrainer<'a> {
     /// The gradient of [`CategoricalTrainer::loss`] for every robot's
     /// network (`grads[i]`, zeroed first); returns the loss.
     pub fn gradients(&self, batch: &[Item], m: &[Vec<Vec<f64>>], grads: &mut [Vec<f64>]) -> f64 {
+        let zs: Vec<Vec<Vec<f64>>> = batch
+            .iter()
+            .map(|(t, k)| self.online_projections(t, *k))
+            .collect();
+        self.gradients_with(batch, m, &zs, grads)
+    }
+
+    /// [`CategoricalTrainer::gradients`] from each item's online
+    /// projections ([`CategoricalTrainer::online_projections`]).
+    fn gradients_with(
+        &self,
+        batch: &[Item],
+        m: &[Vec<Vec<f64>>],
+        zs: &[Vec<Vec<f64>>],
+        grads: &mut [Vec<f64>],
+    ) -> f64 {
         grads
             .iter_mut()
             .for_each(|g| g.iter_mut().for_each(|x| *x = 0.0));
@@ -482,9 +534,9 @@ impl<'a> CategoricalTrainer<'a> {
         let mut total = 0.0;
         let mut go: Vec<Vec<f64>> = Vec::new();
         let mut dpre = Vec::new();
-        for ((traj, k), mk) in batch.iter().zip(m) {
+        for (((traj, k), mk), zk) in batch.iter().zip(m).zip(zs) {
             let k = *k;
-            let preds = self.predictions(traj, k);
+            let preds = self.predictions(traj, k, zk);
             go.resize(preds.len(), Vec::new());
             total += self.item_loss(&preds, mk, Some((&mut go, scale)));
             for (p, gl) in preds.iter().zip(&go) {
@@ -503,10 +555,18 @@ impl<'a> CategoricalTrainer<'a> {
     /// One update from a batch: targets, gradients, one optimiser step per
     /// network, then the targets' Polyak step; returns the batch's loss.
     pub fn update(&mut self, batch: &[Item]) -> f64 {
-        let m: Vec<Vec<Vec<f64>>> = batch.iter().map(|(t, k)| self.targets_of(t, *k)).collect();
+        let zs: Vec<Vec<Vec<f64>>> = batch
+            .iter()
+            .map(|(t, k)| self.online_projections(t, *k))
+            .collect();
+        let m: Vec<Vec<Vec<f64>>> = batch
+            .iter()
+            .zip(&zs)
+            .map(|((t, k), zk)| self.targets_with(t, *k, zk))
+            .collect();
         let np = self.nets.first().map_or(0, Mlp::num_params);
         let mut grads = vec![vec![0.0; np]; self.nets.len()];
-        let loss = self.gradients(batch, &m, &mut grads);
+        let loss = self.gradients_with(batch, &m, &zs, &mut grads);
         let tau = self.c.polyak;
         for (i, g) in grads.iter_mut().enumerate() {
             if let Some(c) = self.c.grad_clip {

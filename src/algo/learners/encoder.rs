@@ -14,6 +14,7 @@
 //! order (neighbours, then staying), everywhere.
 
 use crate::graph::{Graph, NodeId};
+use crate::nn::simd::avx2_dispatch;
 use crate::nn::Mlp;
 
 /// The encoding of one graph of `n` nodes with history discount `beta`.
@@ -65,9 +66,7 @@ impl HistoryEncoder {
     pub fn project_path(&self, net: &Mlp, path: &[NodeId], z: &mut Vec<f64>) {
         z.clear();
         self.start(net, path[0], z);
-        for &p in &path[1..] {
-            self.advance(net, p, z);
-        }
+        advance_along(self.beta, net, &path[1..], z);
     }
 
     /// Adds into `grad` the gradient of `sum_k go[k] * out_k` for one robot's
@@ -165,10 +164,7 @@ impl HistoryEncoder {
     /// destination column is the caller's.)
     pub fn backward_history(&self, net: &Mlp, path: &[NodeId], d: &[f64], grad: &mut [f64]) {
         let mut u = d.to_vec();
-        for &p in path.iter().rev() {
-            net.add_to_input_column(grad, p, &u);
-            u.iter_mut().for_each(|x| *x *= self.beta);
-        }
+        history_columns(self.beta, net, path, &mut u, grad);
     }
 
     /// Each robot's greedy path from its start node, `t = 0..=t_max` (the
@@ -207,5 +203,75 @@ impl HistoryEncoder {
                 path
             })
             .collect()
+    }
+}
+
+avx2_dispatch!(
+    /// `z = beta z + W1[:, p]` for every `p` of `path` in order (the body
+    /// of [`HistoryEncoder::project_path`]).
+    fn advance_along(beta: f64, net: &Mlp, path: &[NodeId], z: &mut [f64]) => advance_along_body
+);
+#[inline(always)]
+fn advance_along_body(beta: f64, net: &Mlp, path: &[NodeId], z: &mut [f64]) {
+    for &p in path {
+        for (zu, &w) in z.iter_mut().zip(net.input_column(p)) {
+            *zu = beta * *zu + w;
+        }
+    }
+}
+
+avx2_dispatch!(
+    /// `dW1[:, p] += u`, then `u *= beta`, for every `p` of `path` from its
+    /// end (the body of [`HistoryEncoder::backward_history`]).
+    fn history_columns(beta: f64, net: &Mlp, path: &[NodeId], u: &mut [f64], grad: &mut [f64]) => history_columns_body
+);
+#[inline(always)]
+fn history_columns_body(beta: f64, net: &Mlp, path: &[NodeId], u: &mut [f64], grad: &mut [f64]) {
+    let h = net.hidden();
+    for &p in path.iter().rev() {
+        for (g, &x) in grad[p * h..(p + 1) * h].iter_mut().zip(u.iter()) {
+            *g += x;
+        }
+        u.iter_mut().for_each(|x| *x *= beta);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use rand_chacha::ChaCha8Rng;
+    use rand_core::SeedableRng;
+
+    fn bits(x: &[f64]) -> Vec<u64> {
+        x.iter().map(|v| v.to_bits()).collect()
+    }
+
+    proptest! {
+        /// The AVX2 copies of the history loops give the same bits as the
+        /// portable ones (on a CPU without AVX2 both are portable).
+        #[test]
+        fn avx2_history_loops_are_bit_identical_to_the_portable_ones(
+            n in 1usize..12,
+            hidden in 1usize..70,
+            path in proptest::collection::vec(0usize..12, 1..40),
+            beta in 0.0f64..1.0,
+            seed in any::<u64>(),
+        ) {
+            let path: Vec<NodeId> = path.into_iter().map(|p| p % n).collect();
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let net = Mlp::new(2 * n, hidden, 3, &mut rng);
+            let z0: Vec<f64> = net.input_column(path[0]).to_vec();
+            let (mut a, mut b) = (z0.clone(), z0);
+            advance_along(beta, &net, &path, &mut a);
+            advance_along_body(beta, &net, &path, &mut b);
+            prop_assert_eq!(bits(&a), bits(&b));
+            let (mut ga, mut gb) = (vec![0.5; net.num_params()], vec![0.5; net.num_params()]);
+            let (mut ua, mut ub) = (a.clone(), a);
+            history_columns(beta, &net, &path, &mut ua, &mut ga);
+            history_columns_body(beta, &net, &path, &mut ub, &mut gb);
+            prop_assert_eq!(bits(&ga), bits(&gb));
+            prop_assert_eq!(bits(&ua), bits(&ub));
+        }
     }
 }
