@@ -20,6 +20,7 @@ macro_rules! avx2_dispatch {
         $vis fn $name($($arg: $ty),*) {
             #[cfg(target_arch = "x86_64")]
             if std::arch::is_x86_feature_detected!("avx2") {
+                $(#[$m])*
                 #[target_feature(enable = "avx2")]
                 unsafe fn wide($($arg: $ty),*) {
                     $body($($arg),*)

@@ -123,39 +123,7 @@ impl HistoryEncoder {
         grad: &mut [f64],
         dscratch: &mut Vec<f64>,
     ) {
-        let h = net.hidden();
-        let l = moves.len();
-        if dscratch.len() < (l + 2) * h {
-            dscratch.resize((l + 2) * h, 0.0);
-        }
-        let (d_all, rest) = dscratch.split_at_mut(l * h);
-        let (acc, tmp) = rest.split_at_mut(h);
-        let tmp = &mut tmp[..h];
-        for (k, &(from, to)) in moves.iter().enumerate() {
-            let d = &mut d_all[k * h..(k + 1) * h];
-            if to == from + 1 {
-                // one move: its gradient is the step's, written in place
-                net.backward_scalar_from_pre(&pre[from * h..to * h], go[from], grad, d);
-                net.add_to_input_column(grad, self.n + dests[from], d);
-                continue;
-            }
-            d.iter_mut().for_each(|x| *x = 0.0);
-            for m in from..to {
-                net.backward_scalar_from_pre(&pre[m * h..(m + 1) * h], go[m], grad, tmp);
-                net.add_to_input_column(grad, self.n + dests[m], tmp);
-                for (x, &t) in d.iter_mut().zip(tmp.iter()) {
-                    *x += t;
-                }
-            }
-        }
-        acc.iter_mut().for_each(|a| *a = 0.0);
-        for k in (0..l).rev() {
-            let d = &d_all[k * h..(k + 1) * h];
-            for (a, &dk) in acc.iter_mut().zip(d) {
-                *a = dk + self.beta * *a;
-            }
-            net.add_to_input_column(grad, pos[k], acc);
-        }
+        backward_moves(*self, net, pos, moves, dests, pre, go, grad, dscratch);
     }
 
     /// Adds into `grad` the history part of a gradient `d` (length
@@ -203,6 +171,69 @@ impl HistoryEncoder {
                 path
             })
             .collect()
+    }
+}
+
+avx2_dispatch!(
+    /// The body of [`HistoryEncoder::backward_moves`].
+    #[allow(clippy::too_many_arguments)]
+    fn backward_moves(
+        enc: HistoryEncoder,
+        net: &Mlp,
+        pos: &[NodeId],
+        moves: &[(usize, usize)],
+        dests: &[NodeId],
+        pre: &[f64],
+        go: &[f64],
+        grad: &mut [f64],
+        dscratch: &mut Vec<f64>,
+    ) => backward_moves_body
+);
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn backward_moves_body(
+    enc: HistoryEncoder,
+    net: &Mlp,
+    pos: &[NodeId],
+    moves: &[(usize, usize)],
+    dests: &[NodeId],
+    pre: &[f64],
+    go: &[f64],
+    grad: &mut [f64],
+    dscratch: &mut Vec<f64>,
+) {
+    let h = net.hidden();
+    let l = moves.len();
+    if dscratch.len() < (l + 2) * h {
+        dscratch.resize((l + 2) * h, 0.0);
+    }
+    let (d_all, rest) = dscratch.split_at_mut(l * h);
+    let (acc, tmp) = rest.split_at_mut(h);
+    let tmp = &mut tmp[..h];
+    for (k, &(from, to)) in moves.iter().enumerate() {
+        let d = &mut d_all[k * h..(k + 1) * h];
+        if to == from + 1 {
+            // one move: its gradient is the step's, written in place
+            net.backward_scalar_from_pre(&pre[from * h..to * h], go[from], grad, d);
+            net.add_to_input_column(grad, enc.n + dests[from], d);
+            continue;
+        }
+        d.iter_mut().for_each(|x| *x = 0.0);
+        for m in from..to {
+            net.backward_scalar_from_pre(&pre[m * h..(m + 1) * h], go[m], grad, tmp);
+            net.add_to_input_column(grad, enc.n + dests[m], tmp);
+            for (x, &t) in d.iter_mut().zip(tmp.iter()) {
+                *x += t;
+            }
+        }
+    }
+    acc.iter_mut().for_each(|a| *a = 0.0);
+    for k in (0..l).rev() {
+        let d = &d_all[k * h..(k + 1) * h];
+        for (a, &dk) in acc.iter_mut().zip(d) {
+            *a = dk + enc.beta * *a;
+        }
+        net.add_to_input_column(grad, pos[k], acc);
     }
 }
 
@@ -272,6 +303,27 @@ mod tests {
             history_columns_body(beta, &net, &path, &mut ub, &mut gb);
             prop_assert_eq!(bits(&ga), bits(&gb));
             prop_assert_eq!(bits(&ua), bits(&ub));
+            // one transition per step, two moves scored at even steps
+            let scalar = Mlp::new(2 * n, hidden, 1, &mut rng);
+            let enc = HistoryEncoder { n, beta };
+            let mut moves = Vec::new();
+            let mut dests = Vec::new();
+            for k in 0..path.len() - 1 {
+                let from = dests.len();
+                dests.push(path[k + 1]);
+                if k % 2 == 0 {
+                    dests.push(path[k]);
+                }
+                moves.push((from, dests.len()));
+            }
+            let noise = |i: usize| ((i as f64 * 0.618_034 + beta).fract() - 0.4) * 3.0;
+            let pre: Vec<f64> = (0..dests.len() * hidden).map(noise).collect();
+            let go: Vec<f64> = (0..dests.len()).map(|i| noise(i + 7)).collect();
+            let (mut ga, mut gb) = (vec![0.25; scalar.num_params()], vec![0.25; scalar.num_params()]);
+            let (mut sa, mut sb) = (Vec::new(), Vec::new());
+            backward_moves(enc, &scalar, &path, &moves, &dests, &pre, &go, &mut ga, &mut sa);
+            backward_moves_body(enc, &scalar, &path, &moves, &dests, &pre, &go, &mut gb, &mut sb);
+            prop_assert_eq!(bits(&ga), bits(&gb));
         }
     }
 }
