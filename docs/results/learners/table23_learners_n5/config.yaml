@@ -38,6 +38,8 @@ evaluation:
 sweep:
   seed:
   - 1
+  - 2
+  - 3
   graph:
   - museum
   - office
