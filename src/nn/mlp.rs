@@ -578,7 +578,22 @@ super::simd::avx2_dispatch!(
     /// weights per hidden unit), adding the rows of the active units
     /// (`act_u > 0`) in unit order: contiguous, vectorisable, and the same
     /// sum on every machine.
-    fn second_layer(w2: &[f64], b2: &[f64], act: &[f64], out: &mut [f64]) => second_layer_body
+    fn second_layer / second_layer_body(
+        w2: &[f64],
+        b2: &[f64],
+        act: &[f64],
+        out: &mut [f64],
+    ) {
+        let o = out.len();
+        out.copy_from_slice(&b2[..o]);
+        for (u, &a) in act.iter().enumerate() {
+            if a > 0.0 {
+                for (x, &w) in out.iter_mut().zip(&w2[u * o..(u + 1) * o]) {
+                    *x += a * w;
+                }
+            }
+        }
+    }
 );
 
 super::simd::avx2_dispatch!(
@@ -586,43 +601,27 @@ super::simd::avx2_dispatch!(
     /// and the output gradient `go`: `dW2 += go act^T` into `gw2` and
     /// `dpre_u = sum_k go_k W2[u, k]` (in output order) for every active
     /// unit (`dpre` is zero elsewhere on entry).
-    fn second_layer_backward(w2: &[f64], pre: &[f64], go: &[f64], gw2: &mut [f64], dpre: &mut [f64]) => second_layer_backward_body
+    fn second_layer_backward / second_layer_backward_body(
+        w2: &[f64],
+        pre: &[f64],
+        go: &[f64],
+        gw2: &mut [f64],
+        dpre: &mut [f64],
+    ) {
+        let o = go.len();
+        for (u, &a) in pre.iter().enumerate() {
+            if a > 0.0 {
+                let at = u * o;
+                let mut d = 0.0;
+                for ((gw, &w), &g) in gw2[at..at + o].iter_mut().zip(&w2[at..at + o]).zip(go) {
+                    *gw += g * a;
+                    d += g * w;
+                }
+                dpre[u] = d;
+            }
+        }
+    }
 );
-
-#[inline(always)]
-fn second_layer_backward_body(
-    w2: &[f64],
-    pre: &[f64],
-    go: &[f64],
-    gw2: &mut [f64],
-    dpre: &mut [f64],
-) {
-    let o = go.len();
-    for (u, &a) in pre.iter().enumerate() {
-        if a > 0.0 {
-            let at = u * o;
-            let mut d = 0.0;
-            for ((gw, &w), &g) in gw2[at..at + o].iter_mut().zip(&w2[at..at + o]).zip(go) {
-                *gw += g * a;
-                d += g * w;
-            }
-            dpre[u] = d;
-        }
-    }
-}
-
-#[inline(always)]
-fn second_layer_body(w2: &[f64], b2: &[f64], act: &[f64], out: &mut [f64]) {
-    let o = out.len();
-    out.copy_from_slice(&b2[..o]);
-    for (u, &a) in act.iter().enumerate() {
-        if a > 0.0 {
-            for (x, &w) in out.iter_mut().zip(&w2[u * o..(u + 1) * o]) {
-                *x += a * w;
-            }
-        }
-    }
-}
 
 #[cfg(test)]
 pub(crate) mod tests {

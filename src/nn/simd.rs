@@ -9,12 +9,17 @@
 //! byte-identical on every x86-64 CPU, with or without AVX2 (property tests
 //! compare each AVX2 copy with its portable body bit for bit).
 
-/// `avx2_dispatch!(pub fn name(a: A, b: B) => body);` defines `name`, which
-/// calls the `#[inline(always)]` function `body` compiled for AVX2 if this
-/// CPU has it (detected once and cached by the standard library), and the
-/// portable copy otherwise.
+/// `avx2_dispatch!(fn name / name_portable(a: A, b: B) { body })` defines
+/// `name_portable`, the function with that body, and `name`, which runs it
+/// compiled for AVX2 if this CPU has it (detected once and cached by the
+/// standard library) and the portable copy otherwise. Attributes (docs,
+/// lints) go on both.
 macro_rules! avx2_dispatch {
-    ($(#[$m:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) => $body:path) => {
+    ($(#[$m:meta])* $vis:vis fn $name:ident / $portable:ident($($arg:ident: $ty:ty),* $(,)?) $body:block) => {
+        $(#[$m])*
+        #[inline(always)]
+        $vis fn $portable($($arg: $ty),*) $body
+
         $(#[$m])*
         #[inline]
         $vis fn $name($($arg: $ty),*) {
@@ -23,13 +28,13 @@ macro_rules! avx2_dispatch {
                 $(#[$m])*
                 #[target_feature(enable = "avx2")]
                 unsafe fn wide($($arg: $ty),*) {
-                    $body($($arg),*)
+                    $portable($($arg),*)
                 }
                 // SAFETY: the CPU has AVX2 (checked just above).
                 unsafe { wide($($arg),*) };
                 return;
             }
-            $body($($arg),*)
+            $portable($($arg),*)
         }
     };
 }

@@ -175,9 +175,9 @@ impl HistoryEncoder {
 }
 
 avx2_dispatch!(
-    /// The body of [`HistoryEncoder::backward_moves`].
+    /// [`HistoryEncoder::backward_moves`], on the encoder `enc`.
     #[allow(clippy::too_many_arguments)]
-    fn backward_moves(
+    fn backward_moves / backward_moves_body(
         enc: HistoryEncoder,
         net: &Mlp,
         pos: &[NodeId],
@@ -187,85 +187,79 @@ avx2_dispatch!(
         go: &[f64],
         grad: &mut [f64],
         dscratch: &mut Vec<f64>,
-    ) => backward_moves_body
-);
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn backward_moves_body(
-    enc: HistoryEncoder,
-    net: &Mlp,
-    pos: &[NodeId],
-    moves: &[(usize, usize)],
-    dests: &[NodeId],
-    pre: &[f64],
-    go: &[f64],
-    grad: &mut [f64],
-    dscratch: &mut Vec<f64>,
-) {
-    let h = net.hidden();
-    let l = moves.len();
-    if dscratch.len() < (l + 2) * h {
-        dscratch.resize((l + 2) * h, 0.0);
-    }
-    let (d_all, rest) = dscratch.split_at_mut(l * h);
-    let (acc, tmp) = rest.split_at_mut(h);
-    let tmp = &mut tmp[..h];
-    for (k, &(from, to)) in moves.iter().enumerate() {
-        let d = &mut d_all[k * h..(k + 1) * h];
-        if to == from + 1 {
-            // one move: its gradient is the step's, written in place
-            net.backward_scalar_from_pre(&pre[from * h..to * h], go[from], grad, d);
-            net.add_to_input_column(grad, enc.n + dests[from], d);
-            continue;
+    ) {
+        let h = net.hidden();
+        let l = moves.len();
+        if dscratch.len() < (l + 2) * h {
+            dscratch.resize((l + 2) * h, 0.0);
         }
-        d.iter_mut().for_each(|x| *x = 0.0);
-        for m in from..to {
-            net.backward_scalar_from_pre(&pre[m * h..(m + 1) * h], go[m], grad, tmp);
-            net.add_to_input_column(grad, enc.n + dests[m], tmp);
-            for (x, &t) in d.iter_mut().zip(tmp.iter()) {
-                *x += t;
+        let (d_all, rest) = dscratch.split_at_mut(l * h);
+        let (acc, tmp) = rest.split_at_mut(h);
+        let tmp = &mut tmp[..h];
+        for (k, &(from, to)) in moves.iter().enumerate() {
+            let d = &mut d_all[k * h..(k + 1) * h];
+            if to == from + 1 {
+                // one move: its gradient is the step's, written in place
+                net.backward_scalar_from_pre(&pre[from * h..to * h], go[from], grad, d);
+                net.add_to_input_column(grad, enc.n + dests[from], d);
+                continue;
+            }
+            d.iter_mut().for_each(|x| *x = 0.0);
+            for m in from..to {
+                net.backward_scalar_from_pre(&pre[m * h..(m + 1) * h], go[m], grad, tmp);
+                net.add_to_input_column(grad, enc.n + dests[m], tmp);
+                for (x, &t) in d.iter_mut().zip(tmp.iter()) {
+                    *x += t;
+                }
             }
         }
-    }
-    acc.iter_mut().for_each(|a| *a = 0.0);
-    for k in (0..l).rev() {
-        let d = &d_all[k * h..(k + 1) * h];
-        for (a, &dk) in acc.iter_mut().zip(d) {
-            *a = dk + enc.beta * *a;
+        acc.iter_mut().for_each(|a| *a = 0.0);
+        for k in (0..l).rev() {
+            let d = &d_all[k * h..(k + 1) * h];
+            for (a, &dk) in acc.iter_mut().zip(d) {
+                *a = dk + enc.beta * *a;
+            }
+            net.add_to_input_column(grad, pos[k], acc);
         }
-        net.add_to_input_column(grad, pos[k], acc);
     }
-}
+);
 
 avx2_dispatch!(
     /// `z = beta z + W1[:, p]` for every `p` of `path` in order (the body
     /// of [`HistoryEncoder::project_path`]).
-    fn advance_along(beta: f64, net: &Mlp, path: &[NodeId], z: &mut [f64]) => advance_along_body
-);
-#[inline(always)]
-fn advance_along_body(beta: f64, net: &Mlp, path: &[NodeId], z: &mut [f64]) {
-    for &p in path {
-        for (zu, &w) in z.iter_mut().zip(net.input_column(p)) {
-            *zu = beta * *zu + w;
+    fn advance_along / advance_along_body(
+        beta: f64,
+        net: &Mlp,
+        path: &[NodeId],
+        z: &mut [f64],
+    ) {
+        for &p in path {
+            for (zu, &w) in z.iter_mut().zip(net.input_column(p)) {
+                *zu = beta * *zu + w;
+            }
         }
     }
-}
+);
 
 avx2_dispatch!(
     /// `dW1[:, p] += u`, then `u *= beta`, for every `p` of `path` from its
     /// end (the body of [`HistoryEncoder::backward_history`]).
-    fn history_columns(beta: f64, net: &Mlp, path: &[NodeId], u: &mut [f64], grad: &mut [f64]) => history_columns_body
-);
-#[inline(always)]
-fn history_columns_body(beta: f64, net: &Mlp, path: &[NodeId], u: &mut [f64], grad: &mut [f64]) {
-    let h = net.hidden();
-    for &p in path.iter().rev() {
-        for (g, &x) in grad[p * h..(p + 1) * h].iter_mut().zip(u.iter()) {
-            *g += x;
+    fn history_columns / history_columns_body(
+        beta: f64,
+        net: &Mlp,
+        path: &[NodeId],
+        u: &mut [f64],
+        grad: &mut [f64],
+    ) {
+        let h = net.hidden();
+        for &p in path.iter().rev() {
+            for (g, &x) in grad[p * h..(p + 1) * h].iter_mut().zip(u.iter()) {
+                *g += x;
+            }
+            u.iter_mut().for_each(|x| *x *= beta);
         }
-        u.iter_mut().for_each(|x| *x *= beta);
     }
-}
+);
 
 #[cfg(test)]
 mod tests {
