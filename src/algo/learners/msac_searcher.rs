@@ -477,40 +477,44 @@ impl<'a> SacTrainer<'a> {
                 .collect();
             let qtot: f64 = passes.iter().map(|p| p.q[p.taken]).sum();
             msq += (qtot - yb).powi(2) / b;
-            // moves of step k only; earlier steps carry no gradient of their own
-            let mut moves = vec![(0usize, 0usize); k + 1];
+            // moves of step k only; earlier steps carry no gradient of their
+            // own, so the history gets step k's gradient (backward_history)
             for (&i, pass) in acting.iter().zip(&passes) {
                 let path = &traj.pos[i][..=k];
                 let m = pass.dests.len();
                 // critic: only the taken move, d/dQ_i = 2 (Q_tot - y) / B
-                moves[k] = (0, 1);
                 let h = self.critics[i].hidden();
                 let t = pass.taken;
-                self.encoder.backward_moves(
-                    &self.critics[i],
-                    path,
-                    &moves,
-                    &pass.dests[t..t + 1],
+                let critic = &self.critics[i];
+                dscratch.resize(2 * h, 0.0);
+                let (d, tmp) = dscratch.split_at_mut(h);
+                critic.backward_scalar_from_pre(
                     &pass.critic_pre[t * h..(t + 1) * h],
-                    &[2.0 * (qtot - yb) / b],
+                    2.0 * (qtot - yb) / b,
                     &mut critic_grads[i],
-                    &mut dscratch,
+                    d,
                 );
+                critic.add_to_input_column(&mut critic_grads[i], self.encoder.n + pass.dests[t], d);
+                self.encoder
+                    .backward_history(critic, path, d, &mut critic_grads[i]);
                 // actor: every move, with the critic's values held constant
                 let mut go = vec![0.0; m];
                 actor_score_gradient(&pass.probs, &pass.q, self.p.temperature, &mut go);
                 go.iter_mut().for_each(|g| *g /= b);
-                moves[k] = (0, m);
-                self.encoder.backward_moves(
-                    &self.actors[i],
-                    path,
-                    &moves,
-                    &pass.dests,
-                    &pass.actor_pre,
-                    &go,
-                    &mut actor_grads[i],
-                    &mut dscratch,
-                );
+                let actor = &self.actors[i];
+                d.iter_mut().for_each(|x| *x = 0.0);
+                for (j, (&dest, &g)) in pass.dests.iter().zip(&go).enumerate() {
+                    actor.backward_scalar_from_pre(
+                        &pass.actor_pre[j * h..(j + 1) * h],
+                        g,
+                        &mut actor_grads[i],
+                        tmp,
+                    );
+                    actor.add_to_input_column(&mut actor_grads[i], self.encoder.n + dest, tmp);
+                    d.iter_mut().zip(tmp.iter()).for_each(|(x, &v)| *x += v);
+                }
+                self.encoder
+                    .backward_history(actor, path, d, &mut actor_grads[i]);
             }
         }
         self.dscratch = dscratch;
