@@ -10,7 +10,10 @@ cells with test-time exploration both `ALG eps=E` (Monte Carlo) and
 `ALG greedy` (the same training's exact figure). Training seeds of one group
 are averaged per cell first. Usage:
 
-    experiments/analysis/protocol_fit.py GROUP=DIR[,DIR...] ...
+    experiments/analysis/protocol_fit.py [--table2] GROUP=DIR[,DIR...] ...
+
+`--table2` keeps only Table II's cells (pre-deployment failures), for run
+directories that hold both tables.
 
 e.g. text=docs/results/learners/table2_learners,docs/results/learners/table2_learners_seed2
 """
@@ -56,14 +59,16 @@ def figures(c):
 
 
 def main():
-    for arg in sys.argv[1:]:
+    args = sys.argv[1:]
+    table2_only = "--table2" in args
+    for arg in (a for a in args if a != "--table2"):
         group, dirs = arg.split("=", 1)
         per = defaultdict(list)  # (column, cell id) -> values over seeds
         paper = {}
         for d in dirs.split(","):
             for c in json.loads((Path(d) / "results.json").read_text())["cells"]:
                 rs = paper_row(c)
-                if rs is None:
+                if rs is None or (table2_only and not c["rho_pre"] > 0):
                     continue
                 cid = (c["graph"], c["robots"], c["rho_pre"], c["rho_exec"], str(c.get("failure_schedule")))
                 for col, v in figures(c):

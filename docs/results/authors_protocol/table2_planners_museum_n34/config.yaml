@@ -60,6 +60,7 @@ sweep:
         - 69
   robots.count:
   - 3
+  - 4
   failure.predeployment:
   - 0.1
   - 0.2
