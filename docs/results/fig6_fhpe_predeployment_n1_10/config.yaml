@@ -38,7 +38,6 @@ evaluation:
 sweep:
   failure:
   - predeployment: 0.2
-  - in_execution: 0.04
   robots.count:
   - 1
   - 2
@@ -50,10 +49,5 @@ sweep:
   - 8
   - 9
   - 10
-  - 11
-  - 12
-  - 13
-  - 14
-  - 15
   algorithm:
   - fhpe
