@@ -262,6 +262,50 @@ fn resilient_planner_gap_to_optimum() {
     assert!(optimal >= 50, "optimal in only {optimal}");
 }
 
+/// The opt-in moves (rebuilds with their own look-ahead, kicks) start from
+/// the default search's plan and keep a change only on a strict exact gain,
+/// so they never end worse than the default; on random instances they must
+/// also find something.
+#[test]
+fn rebuilds_and_kicks_never_worsen_the_default_plan() {
+    let exact_e = |s: &Scenario, p: &ResilientPlannerParams| {
+        let (pl, _) = plan(s, p);
+        exact::evaluate(s, &pl, &ExactLimits::default())
+            .unwrap()
+            .mean_capture_time
+    };
+    let rebuild = ResilientPlannerParams {
+        rebuilds: 2,
+        rebuild_horizon: Some(2),
+        ..Default::default()
+    };
+    let kicks = ResilientPlannerParams {
+        kicks: 30,
+        ..Default::default()
+    };
+    let (mut better, mut seed, mut checked) = (0, 2000, 0);
+    while checked < 30 {
+        seed += 1;
+        let s = random_instance(seed);
+        let e0 = exact_e(&s, &ResilientPlannerParams::default());
+        for p in [&rebuild, &kicks] {
+            let e = exact_e(&s, p);
+            assert!(
+                e <= e0 + 1e-9 * e0,
+                "seed {seed}: {e} worse than the default's {e0}"
+            );
+            if e < e0 - 1e-9 * e0 {
+                better += 1;
+            }
+        }
+        checked += 1;
+    }
+    assert!(
+        better > 0,
+        "no rebuild or kick improved any of {checked} instances"
+    );
+}
+
 fn line_scenario(target_at: usize, n: usize, t_max: u32) -> Scenario {
     let labels: Vec<Label> = (0..n).map(|i| Label::int(i as i64)).collect();
     let e: Vec<(Label, Label)> = (1..n)
@@ -576,6 +620,13 @@ mod issue14 {
             "{base}evaluation: {{memory_budget_mib: 2000000}}\n"
         ));
         assert!(e.contains("got 2000000"), "{e}");
+        let e = load_err(
+            "graph: museum\nrobots: {count: 3}\nalgorithm: {resilient_planner: {rebuilds: 1, rebuild_horizon: 0}}\n",
+        );
+        assert!(
+            e.contains("algorithm.resilient_planner.rebuild_horizon: must be at least 1, got 0"),
+            "{e}"
+        );
     }
 
     /// The estimate counts what the recursion carries (it is an upper

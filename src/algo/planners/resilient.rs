@@ -61,8 +61,11 @@ pub struct ResilientPlannerParams {
     pub max_sweeps: usize,
     /// Most exact evaluations of the final polish (stationary sensors with in-execution failures only).
     pub polish_evaluations: usize,
-    /// Rounds of ruin and recreate (re-build each robot's path against the others, polish, keep if better).
+    /// Rounds of ruin and recreate: re-build each robot's whole path
+    /// against the others, descend (that robot's windows first), keep if better.
     pub rebuilds: usize,
+    /// Look-ahead of the rebuilds' construction (`null`: `construct_horizon`).
+    pub rebuild_horizon: Option<usize>,
     /// Exact tables or sampled failure histories (default `auto`: exact
     /// while `N <= 8` and the tables fit the memory budget).
     pub mode: PlannerMode,
@@ -142,6 +145,7 @@ impl Default for ResilientPlannerParams {
             max_sweeps: 30,
             polish_evaluations: 3000,
             rebuilds: 0,
+            rebuild_horizon: None,
             mode: PlannerMode::Auto,
             failure_samples: 32,
             sampled_rebuilds: 1,
@@ -186,6 +190,9 @@ impl Algorithm for ResilientPlanner {
     fn check_params(&self, problems: &mut ParamProblems) {
         problems.at_least("construct_horizon", self.0.construct_horizon as u64, 1);
         problems.at_least("window", self.0.window as u64, 1);
+        if let Some(h) = self.0.rebuild_horizon {
+            problems.at_least("rebuild_horizon", h as u64, 1);
+        }
         problems.at_least("failure_samples", self.0.failure_samples as u64, 1);
         problems.require(self.0.failure_samples <= 1 << 16, "failure_samples", || {
             format!("must be at most 65536, got {}", self.0.failure_samples)
@@ -341,14 +348,27 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
         );
     }
     iterated_local_search(&mut d, &mut tables, p, &mut stats);
-    // ruin and recreate: re-build one robot's path against the others, polish, keep if better
+    // ruin and recreate: re-build one robot's path against the others,
+    // descend from its windows (others' as changes reach them), keep if better
+    let rebuild_h = p.rebuild_horizon.unwrap_or(p.construct_horizon).max(1);
     for _ in 0..p.rebuilds {
         let mut better = false;
         for r in 0..d.nr {
             let mut cand = tables.paths.clone();
-            construct_robot(&mut d, &mut cand, r, p.construct_horizon.max(1));
+            construct_robot(&mut d, &mut cand, r, rebuild_h);
             let mut t2 = Tables::new(&mut d, cand);
-            local_search(&mut d, &mut t2, p.window.max(1), p.max_sweeps, &mut stats);
+            let start = Start {
+                robot: Some(r),
+                ..Start::ALL
+            };
+            local_search_in(
+                &mut d,
+                &mut t2,
+                p.window.max(1),
+                p.max_sweeps,
+                &mut stats,
+                start,
+            );
             let cur = tables.mean_capture_time();
             if t2.mean_capture_time() < cur - 1e-10 * cur.max(1.0) {
                 tables = t2;
@@ -653,7 +673,11 @@ fn iterated_local_search(
         let w = p.window.max(1);
         let reach = w + 2;
         let region = (a.saturating_sub(reach).max(1), (b + reach).min(tm));
-        local_search_in(d, tb, w, p.max_sweeps, stats, Some(region));
+        let start = Start {
+            steps: Some(region),
+            robot: None,
+        };
+        local_search_in(d, tb, w, p.max_sweeps, stats, start);
         if tb.mean_capture_time() < before - 1e-10 * before.max(1.0) {
             stats.kicks_kept += 1;
         } else {
@@ -670,18 +694,34 @@ fn local_search(
     max_sweeps: usize,
     stats: &mut PlanStats,
 ) {
-    local_search_in(d, tb, max_window, max_sweeps, stats, None);
+    local_search_in(d, tb, max_window, max_sweeps, stats, Start::ALL);
 }
 
-/// [`local_search`], examining at first only window starts in `region`
-/// (all if `None`); later sweeps follow the changes.
+/// Which window starts a descent examines first (later sweeps follow the changes).
+#[derive(Clone, Copy)]
+struct Start {
+    /// Steps `lo..=hi` only (`None`: all).
+    steps: Option<(usize, usize)>,
+    /// This robot's windows only (`None`: every robot's).
+    robot: Option<usize>,
+}
+
+impl Start {
+    const ALL: Start = Start {
+        steps: None,
+        robot: None,
+    };
+}
+
+/// [`local_search`], examining at first only the window starts of `start`;
+/// later sweeps follow the changes.
 fn local_search_in(
     d: &mut Dense,
     tb: &mut Tables,
     max_window: usize,
     max_sweeps: usize,
     stats: &mut PlanStats,
-    region: Option<(usize, usize)>,
+    start: Start,
 ) {
     let tm = d.s.t_max as usize;
     let nr = d.nr;
@@ -692,12 +732,11 @@ fn local_search_in(
     let mut ys = vec![SparseDelta::new(d.n, d.ns); max_window + 1];
     // "don't look" bits: a window start is re-examined only after a change
     // nearby in time (of any robot) since it was last examined
-    let mut dirty = vec![vec![region.is_none(); tm + 1]; nr];
-    if let Some((lo, hi)) = region {
-        for row in dirty.iter_mut() {
-            for x in row[lo..=hi].iter_mut() {
-                *x = true;
-            }
+    let (lo, hi) = start.steps.unwrap_or((1, tm));
+    let mut dirty = vec![vec![false; tm + 1]; nr];
+    for (q, row) in dirty.iter_mut().enumerate() {
+        if start.robot.is_none_or(|o| o == q) {
+            row[lo..=hi].iter_mut().for_each(|x| *x = true);
         }
     }
     let reach = max_window + 2;
