@@ -58,8 +58,7 @@ fn categorical<K: Kind>(
     p: &crate::algo::learners::categorical::CategoricalParams<K>,
     ctx: &PrepareContext,
 ) -> TrainingLog {
-    let c = p.config();
-    CategoricalTrainer::new(s, &c, ctx, 0).train().log
+    CategoricalTrainer::new(s, p, ctx, 0).train().log
 }
 
 /// This thread's user + system CPU time in seconds (Linux

@@ -58,56 +58,6 @@ pub enum Mixing {
     Independent,
 }
 
-/// Everything the trainer needs of a learner's parameters.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CategoricalConfig {
-    /// How the distributions make the loss.
-    pub mixing: Mixing,
-    /// Recency penalty decay (`None`: no penalty).
-    pub recency_decay: Option<f64>,
-    /// Training episodes.
-    pub epochs: u64,
-    /// Hidden units.
-    pub hidden: usize,
-    /// Learning rate.
-    pub learning_rate: f64,
-    /// History discount of the encoding.
-    pub beta: f64,
-    /// Atoms of the support.
-    pub atoms: usize,
-    /// The last atom (`None`: `2n`); the first is 1.
-    pub v_max: Option<f64>,
-    /// Exploration rate of training.
-    pub epsilon: f64,
-    /// Polyak rate of the target networks.
-    pub polyak: f64,
-    /// Transitions the replay buffer keeps.
-    pub replay_capacity: usize,
-    /// Transitions stored before the first update.
-    pub warmup: usize,
-    /// Transitions per update.
-    pub batch: usize,
-    /// Optimiser.
-    pub optimizer: OptimizerKind,
-    /// Gradient clipping per network.
-    pub grad_clip: Option<f64>,
-    /// Added to the experiment seed.
-    pub seed_offset: u64,
-    /// Sample the scenario's failures while training.
-    pub train_failures: bool,
-}
-
-impl CategoricalConfig {
-    /// The support on a graph of `n` nodes.
-    pub fn support(&self, n: usize) -> Support {
-        Support {
-            v_min: 1.0,
-            v_max: self.v_max.unwrap_or(2.0 * n as f64),
-            atoms: self.atoms,
-        }
-    }
-}
-
 /// A trained model: the networks, their encoding and support, the log.
 #[derive(Debug, Clone)]
 pub struct TrainedHeads {
@@ -173,9 +123,9 @@ struct Prediction {
 }
 
 /// The trainer of one cell.
-pub struct CategoricalTrainer<'a> {
+pub struct CategoricalTrainer<'a, K: Kind> {
     s: &'a Scenario,
-    c: &'a CategoricalConfig,
+    c: &'a CategoricalParams<K>,
     /// The encoding.
     pub encoder: HistoryEncoder,
     /// The support.
@@ -194,13 +144,13 @@ pub struct CategoricalTrainer<'a> {
     sc: HeadScratch,
 }
 
-impl<'a> CategoricalTrainer<'a> {
+impl<'a, K: Kind> CategoricalTrainer<'a, K> {
     /// Networks from `Purpose::Setup` stream `i` (robot `i`); targets
     /// start as copies. `key` is the training streams' coordinate
     /// ([`PrepareContext::trained`]).
     pub fn new(
         s: &'a Scenario,
-        c: &'a CategoricalConfig,
+        c: &'a CategoricalParams<K>,
         ctx: &PrepareContext<'a>,
         key: u64,
     ) -> Self {
@@ -347,7 +297,7 @@ impl<'a> CategoricalTrainer<'a> {
 
     /// Robot `i`'s cost of transition `k`: 1, plus the recency penalty if on.
     pub fn cost(&self, traj: &Trajectory, i: usize, k: usize) -> f64 {
-        let Some(decay) = self.c.recency_decay else {
+        let Some(decay) = self.c.recency_decay() else {
             return 1.0;
         };
         let path = &traj.pos[i];
@@ -398,7 +348,7 @@ impl<'a> CategoricalTrainer<'a> {
         let mut next = Vec::new();
         let mut sc = HeadScratch::default();
         let mut m = vec![0.0; atoms];
-        match self.c.mixing {
+        match K::MIXING {
             Mixing::Mixture => {
                 if captured {
                     self.support.bellman_target(1.0, true, &[], &mut m);
@@ -478,7 +428,7 @@ impl<'a> CategoricalTrainer<'a> {
         mut grads: Option<(&mut Vec<Vec<f64>>, f64)>,
     ) -> f64 {
         let atoms = self.support.atoms;
-        match self.c.mixing {
+        match K::MIXING {
             Mixing::Mixture => {
                 let w = vec![1.0 / preds.len() as f64; preds.len()];
                 let dists: Vec<&[f64]> = preds.iter().map(|p| p.probs.as_slice()).collect();
@@ -676,26 +626,16 @@ impl<K: Kind> Default for CategoricalParams<K> {
 }
 
 impl<K: Kind> CategoricalParams<K> {
-    /// The trainer's view of the parameters.
-    pub fn config(&self) -> CategoricalConfig {
-        CategoricalConfig {
-            mixing: K::MIXING,
-            recency_decay: self.recency.then_some(self.recency_decay),
-            epochs: self.epochs,
-            hidden: self.hidden,
-            learning_rate: self.learning_rate,
-            beta: self.beta,
+    /// The recency penalty's decay (`None`: no penalty).
+    pub fn recency_decay(&self) -> Option<f64> {
+        self.recency.then_some(self.recency_decay)
+    }
+    /// The support on a graph of `n` nodes.
+    pub fn support(&self, n: usize) -> Support {
+        Support {
+            v_min: 1.0,
+            v_max: self.v_max.unwrap_or(2.0 * n as f64),
             atoms: self.atoms,
-            v_max: self.v_max,
-            epsilon: self.epsilon,
-            polyak: self.polyak,
-            replay_capacity: self.replay_capacity,
-            warmup: self.warmup,
-            batch: self.batch,
-            optimizer: self.optimizer,
-            grad_clip: self.grad_clip,
-            seed_offset: self.seed_offset,
-            train_failures: self.train_failures,
         }
     }
 }
@@ -745,9 +685,8 @@ impl<K: Kind> Algorithm for CategoricalLearner<K> {
     }
     fn prepare(&self, s: &Scenario, ctx: &PrepareContext) -> anyhow::Result<Prepared> {
         let p = &self.0;
-        let c = p.config();
         let model = ctx.trained(K::NAME, s, p, !p.train_failures, |key| {
-            CategoricalTrainer::new(s, &c, ctx, key).train()
+            CategoricalTrainer::new(s, p, ctx, key).train()
         });
         let greedy =
             model
@@ -781,34 +720,29 @@ impl<K: Kind> Algorithm for CategoricalLearner<K> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::algo::learners::drl_searcher::DrlSearcherKind;
+    use crate::algo::learners::pd_fac::PdFacKind;
     use crate::algo::learners::test_util;
     use crate::nn::mlp::tests::{derivative, fd_agrees};
     use proptest::prelude::*;
     use rand_core::SeedableRng;
 
-    fn config(mixing: Mixing, hidden: usize, atoms: usize) -> CategoricalConfig {
-        CategoricalConfig {
-            mixing,
-            recency_decay: (mixing == Mixing::Independent).then_some(0.7),
+    fn config<K: Kind>(hidden: usize, atoms: usize) -> CategoricalParams<K> {
+        CategoricalParams {
             epochs: 1,
             hidden,
-            learning_rate: 0.01,
-            beta: 0.9,
             atoms,
-            v_max: None,
             epsilon: 0.3,
-            polyak: 0.01,
             replay_capacity: 100,
             warmup: 1,
             batch: 3,
-            optimizer: OptimizerKind::Sgd,
             grad_clip: None,
-            seed_offset: 0,
             train_failures: true,
+            ..Default::default()
         }
     }
 
-    fn randomise(tr: &mut CategoricalTrainer, rng: &mut ChaCha8Rng) {
+    fn randomise<K: Kind>(tr: &mut CategoricalTrainer<K>, rng: &mut ChaCha8Rng) {
         for net in tr.nets.iter_mut().chain(tr.targets.iter_mut()) {
             for w in net.params_mut() {
                 *w = 2.0 * unit_f64(rng) - 1.0;
@@ -817,8 +751,7 @@ mod tests {
     }
 
     #[allow(clippy::needless_range_loop)]
-    fn check(
-        mixing: Mixing,
+    fn check<K: Kind>(
         n: usize,
         robots: usize,
         hidden: usize,
@@ -827,7 +760,8 @@ mod tests {
     ) -> Result<(), TestCaseError> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let s = test_util::random_scenario(n, robots, 0.1, &mut rng);
-        let c = config(mixing, hidden, atoms);
+        let c = config::<K>(hidden, atoms);
+        let mixing = K::MIXING;
         let ctx = PrepareContext {
             seed,
             cell_key: 9,
@@ -884,8 +818,11 @@ mod tests {
             atoms in 2usize..8,
             seed in any::<u64>(),
         ) {
-            let mixing = if mixture { Mixing::Mixture } else { Mixing::Independent };
-            check(mixing, n, robots, hidden, atoms, seed)?;
+            if mixture {
+                check::<PdFacKind>(n, robots, hidden, atoms, seed)?;
+            } else {
+                check::<DrlSearcherKind>(n, robots, hidden, atoms, seed)?;
+            }
         }
 
         /// PD-FAC's IGM: for random networks, histories and mixture
@@ -899,7 +836,7 @@ mod tests {
         ) {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
             let s = test_util::random_scenario(n, robots, 0.0, &mut rng);
-            let c = config(Mixing::Mixture, 4, 11);
+            let c = config::<PdFacKind>(4, 11);
             let ctx = PrepareContext::default();
             let mut tr = CategoricalTrainer::new(&s, &c, &ctx, 1);
             randomise(&mut tr, &mut rng);
@@ -951,7 +888,7 @@ mod tests {
     fn the_recency_cost_counts_earlier_visits() {
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let s = test_util::random_scenario(4, 1, 0.0, &mut rng);
-        let c = config(Mixing::Independent, 2, 5);
+        let c = config::<DrlSearcherKind>(2, 5);
         let ctx = PrepareContext::default();
         let tr = CategoricalTrainer::new(&s, &c, &ctx, 1);
         let traj = Trajectory {
