@@ -157,13 +157,17 @@ fn bench_paper_scale_training() {
     print!("{}", rmures::bench::training::report(30_000).unwrap());
 }
 
-/// Issue 11: the policy learners are deterministic for a seed on any thread
-/// count (results.json and every artefact), report their greedy policy's
-/// exact figures beside the sampled policy's Monte Carlo ones, and their
-/// weights replay the greedy paths; issue 13: learners report their
-/// training progress to the run's observer.
-#[test]
-fn policy_learners_are_deterministic_and_report_progress() {
+/// Runs `yaml` on 1 thread (recording every cell's training progress) and
+/// on 2, checks that results.json and every artefact are byte-identical, and
+/// returns the experiment, the 1-thread run and the progress seen:
+/// `(cell, epochs done, epochs)`.
+fn run_on_one_and_two_threads(
+    yaml: &str,
+) -> (
+    rmures::config::Experiment,
+    RunOutput,
+    Vec<(usize, u64, u64)>,
+) {
     use rmures::config::Cell;
     use rmures::runner::{RunObserver, RunOptions};
     use std::sync::Mutex;
@@ -173,16 +177,6 @@ fn policy_learners_are_deterministic_and_report_progress() {
             self.0.lock().unwrap().push((cell.index, done, total));
         }
     }
-    let yaml = r#"
-graph: {grid: {width: 3, height: 3}}
-robots: {count: 2}
-target: {start: uniform}
-failure: {predeployment: 0.2}
-algorithm: ce_pg
-evaluation: {runs: 300}
-sweep:
-  algorithm: [{ce_pg: {epochs: 250}}, {msac_searcher: {epochs: 150, warmup: 20, batch: 8}}]
-"#;
     let exp = load_text("inline.yaml", yaml, ".".as_ref(), "inline", &[]).unwrap();
     let opts = |t| RunOptions {
         threads: Some(t),
@@ -195,11 +189,44 @@ sweep:
         rmures::report::results_json(&exp, &one),
         rmures::report::results_json(&exp, &two)
     );
+    assert_eq!(one.artifacts.len(), two.artifacts.len());
     for (a, b) in one.artifacts.iter().zip(&two.artifacts) {
         assert_eq!(a.1.contents, b.1.contents, "{}", a.1.file_name);
     }
+    let seen = seen.0.into_inner().unwrap();
+    (exp, one, seen)
+}
+
+/// The `weights.json` artefact of `cell`.
+fn weights_of(out: &RunOutput, cell: usize) -> LearnerWeights {
+    let art = out
+        .artifacts
+        .iter()
+        .find(|(c, a)| *c == cell && a.file_name == "weights.json")
+        .unwrap();
+    LearnerWeights::from_json(std::str::from_utf8(&art.1.contents).unwrap()).unwrap()
+}
+
+/// Issue 11: the policy learners are deterministic for a seed on any thread
+/// count (results.json and every artefact), report their greedy policy's
+/// exact figures beside the sampled policy's Monte Carlo ones, and their
+/// weights replay the greedy paths; issue 13: learners report their
+/// training progress to the run's observer.
+#[test]
+fn policy_learners_are_deterministic_and_report_progress() {
+    let yaml = r#"
+graph: {grid: {width: 3, height: 3}}
+robots: {count: 2}
+target: {start: uniform}
+failure: {predeployment: 0.2}
+algorithm: ce_pg
+evaluation: {runs: 300}
+sweep:
+  algorithm: [{ce_pg: {epochs: 250}}, {msac_searcher: {epochs: 150, warmup: 20, batch: 8}}]
+"#;
+    let (exp, one, seen) = run_on_one_and_two_threads(yaml);
     assert_eq!(
-        *seen.0.lock().unwrap(),
+        seen,
         vec![
             (0, 100, 250),
             (0, 200, 250),
@@ -218,12 +245,7 @@ sweep:
             .as_str()
             .unwrap()
             .contains("Monte Carlo"));
-        let art = one
-            .artifacts
-            .iter()
-            .find(|(c, a)| *c == cell.cell && a.file_name == "weights.json")
-            .unwrap();
-        let w = LearnerWeights::from_json(std::str::from_utf8(&art.1.contents).unwrap()).unwrap();
+        let w = weights_of(&one, cell.cell);
         assert_eq!(w.algorithm, name);
         let paths = w.greedy_paths(&exp.cells[cell.cell].scenario).unwrap();
         let labels: Vec<Vec<serde_json::Value>> = paths
@@ -252,15 +274,6 @@ sweep:
 /// and several targets are refused with the parameter's key path.
 #[test]
 fn categorical_learners_share_one_model_per_team_and_replay_their_weights() {
-    use rmures::config::Cell;
-    use rmures::runner::{RunObserver, RunOptions};
-    use std::sync::Mutex;
-    struct Epochs(Mutex<Vec<(usize, u64, u64)>>);
-    impl RunObserver for Epochs {
-        fn epochs_done(&self, cell: &Cell, done: u64, total: u64) {
-            self.0.lock().unwrap().push((cell.index, done, total));
-        }
-    }
     let yaml = r#"
 graph: {grid: {width: 3, height: 3}}
 robots: {count: 2}
@@ -272,19 +285,8 @@ sweep:
   algorithm: [{pd_fac: {epochs: 200, warmup: 20, batch: 8}}, {drl_searcher: {epochs: 200, warmup: 20, batch: 8}}]
   failure.predeployment: [0.1, 0.3]
 "#;
-    let exp = load_text("inline.yaml", yaml, ".".as_ref(), "inline", &[]).unwrap();
-    let opts = |t| RunOptions {
-        threads: Some(t),
-        ..Default::default()
-    };
-    let seen = Epochs(Mutex::new(Vec::new()));
-    let one = run(&exp, &opts(1), &seen).unwrap();
-    let two = run(&exp, &opts(2), &()).unwrap();
-    assert_eq!(
-        rmures::report::results_json(&exp, &one),
-        rmures::report::results_json(&exp, &two)
-    );
-    let trained: Vec<usize> = seen.0.lock().unwrap().iter().map(|e| e.0).collect();
+    let (exp, one, seen) = run_on_one_and_two_threads(yaml);
+    let trained: Vec<usize> = seen.iter().map(|e| e.0).collect();
     assert!(trained.contains(&0) && trained.contains(&2), "{trained:?}");
     assert!(
         !trained.contains(&1) && !trained.contains(&3),
@@ -303,12 +305,7 @@ sweep:
     for (cell, name) in one.cells.iter().zip(["pd_fac", "pd_fac", "drl_searcher"]) {
         assert_eq!(cell.algorithm, name);
         let exact = cell.exact_resiliency_score.expect("exact figures");
-        let art = one
-            .artifacts
-            .iter()
-            .find(|(c, a)| *c == cell.cell && a.file_name == "weights.json")
-            .unwrap();
-        let w = LearnerWeights::from_json(std::str::from_utf8(&art.1.contents).unwrap()).unwrap();
+        let w = weights_of(&one, cell.cell);
         assert!(w.support.is_some());
         let s = &exp.cells[cell.cell].scenario;
         let paths = w.greedy_paths(s).unwrap();
