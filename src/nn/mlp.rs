@@ -342,17 +342,106 @@ impl Mlp {
             None => {
                 for (((&zu, &wu), &bu), &vu) in units {
                     let a = zu + wu + bu;
-                    if a > 0.0 {
-                        acc += a * vu;
-                    }
+                    acc += relu_term(a, vu);
                 }
             }
             Some(out) => {
                 for (((&zu, &wu), &bu), &vu) in units {
                     let a = zu + wu + bu;
                     out.push(a);
-                    if a > 0.0 {
-                        acc += a * vu;
+                    acc += relu_term(a, vu);
+                }
+            }
+        }
+        acc
+    }
+
+    /// [`Mlp::scalar_from_projection_plus`] for every input column of `js`,
+    /// appended to `out` in that order (pre-activations appended to
+    /// `pre_out` if given, column by column); see
+    /// [`Mlp::scalar_from_projection_plus_each`].
+    pub fn scalar_from_projection_plus_many(
+        &self,
+        z: &[f64],
+        js: &[usize],
+        out: &mut Vec<f64>,
+        pre_out: Option<&mut Vec<f64>>,
+    ) {
+        self.scalar_from_projection_plus_each(z, js, pre_out, |v| out.push(v));
+    }
+
+    /// [`Mlp::scalar_from_projection_plus`] for every input column of `js`,
+    /// handed to `f` in that order. Up to four columns are computed side by
+    /// side, each with its own accumulator summed in the same order as the
+    /// one-column pass, so every value is bit for bit that pass's; the
+    /// independent sums just overlap in the CPU.
+    #[inline]
+    pub fn scalar_from_projection_plus_each(
+        &self,
+        z: &[f64],
+        js: &[usize],
+        mut pre_out: Option<&mut Vec<f64>>,
+        mut f: impl FnMut(f64),
+    ) {
+        let mut rest = js;
+        while !rest.is_empty() {
+            let k = rest.len().min(4);
+            let pre = pre_out.as_deref_mut();
+            match k {
+                4 => self
+                    .scalar_columns::<4>(z, &rest[..4], pre)
+                    .into_iter()
+                    .for_each(&mut f),
+                3 => self
+                    .scalar_columns::<3>(z, &rest[..3], pre)
+                    .into_iter()
+                    .for_each(&mut f),
+                2 => self
+                    .scalar_columns::<2>(z, &rest[..2], pre)
+                    .into_iter()
+                    .for_each(&mut f),
+                _ => f(self.scalar_from_projection_plus(z, rest[0], pre)),
+            }
+            rest = &rest[k..];
+        }
+    }
+
+    /// `K` columns of [`Mlp::scalar_from_projection_plus_many`] side by side.
+    #[inline(always)]
+    fn scalar_columns<const K: usize>(
+        &self,
+        z: &[f64],
+        js: &[usize],
+        pre_out: Option<&mut Vec<f64>>,
+    ) -> [f64; K] {
+        debug_assert_eq!(self.output, 1, "a scalar network");
+        let h = self.hidden;
+        let (w1_end, b1_end, w2_end) = self.offsets();
+        let cols: [&[f64]; K] = std::array::from_fn(|m| &self.input_column(js[m])[..h]);
+        let b1 = &self.params[w1_end..b1_end][..h];
+        let w2 = &self.params[b1_end..w2_end][..h];
+        let z = &z[..h];
+        let mut acc = [self.params[w2_end]; K];
+        match pre_out {
+            None => {
+                for u in 0..h {
+                    let (zu, bu, vu) = (z[u], b1[u], w2[u]);
+                    for m in 0..K {
+                        let a = zu + cols[m][u] + bu;
+                        acc[m] += relu_term(a, vu);
+                    }
+                }
+            }
+            Some(pre) => {
+                let base = pre.len();
+                pre.resize(base + K * h, 0.0);
+                let pre = &mut pre[base..];
+                for u in 0..h {
+                    let (zu, bu, vu) = (z[u], b1[u], w2[u]);
+                    for m in 0..K {
+                        let a = zu + cols[m][u] + bu;
+                        pre[m * h + u] = a;
+                        acc[m] += relu_term(a, vu);
                     }
                 }
             }
@@ -379,12 +468,8 @@ impl Mlp {
         let w2 = &self.params[b1_end..w2_end];
         grad[w2_end] += go;
         for u in 0..h {
-            if pre[u] > 0.0 {
-                grad[b1_end + u] += go * pre[u];
-                dpre[u] = go * w2[u];
-            } else {
-                dpre[u] = 0.0;
-            }
+            grad[b1_end + u] += relu_term(pre[u], go);
+            dpre[u] = if pre[u] > 0.0 { go * w2[u] } else { 0.0 };
         }
         for (g, &d) in grad[w1_end..b1_end].iter_mut().zip(dpre.iter()) {
             *g += d;
@@ -573,6 +658,20 @@ impl Mlp {
     }
 }
 
+/// `a * w` for an active unit (`a > 0`), else 0: a select the compiler
+/// turns into a mask, not a branch (ReLU patterns defeat branch
+/// prediction). Adding this 0 to a sum leaves its bits unchanged (the sums
+/// here start at +0 or a bias and so are never -0), so the sums equal those
+/// that skip inactive units.
+#[inline(always)]
+fn relu_term(a: f64, w: f64) -> f64 {
+    if a > 0.0 {
+        a * w
+    } else {
+        0.0
+    }
+}
+
 super::simd::avx2_dispatch!(
     /// `out = b2 + W2 act` for the unit-major `W2` (one row of `out.len()`
     /// weights per hidden unit), adding the rows of the active units
@@ -658,6 +757,64 @@ pub(crate) mod tests {
             *p = uniform_sym(&mut rng, 1.0);
         }
         net
+    }
+
+    /// The scalar pass as first written: inactive units skipped by a branch.
+    #[allow(clippy::needless_range_loop)]
+    fn scalar_skipping(net: &Mlp, z: &[f64], j: usize) -> (f64, Vec<f64>) {
+        let h = net.hidden;
+        let (w1_end, b1_end, w2_end) = net.offsets();
+        let mut acc = net.params[w2_end];
+        let mut pre = Vec::new();
+        for u in 0..h {
+            let a = z[u] + net.input_column(j)[u] + net.params[w1_end + u];
+            pre.push(a);
+            if a > 0.0 {
+                acc += a * net.params[b1_end + u];
+            }
+        }
+        (acc, pre)
+    }
+
+    proptest! {
+        /// The scalar pass over several columns side by side gives, bit for
+        /// bit, the one-column pass's values and pre-activations, and both
+        /// the sums that skip inactive units (also with a zero bias, as
+        /// fresh networks have).
+        #[test]
+        fn many_columns_pass_is_bit_identical_to_one_column_passes(
+            n in 1usize..12,
+            hidden in 1usize..70,
+            picks in proptest::collection::vec(0usize..1000, 1..12),
+            zero_bias in any::<bool>(),
+            seed in any::<u64>(),
+        ) {
+            let mut net = random_net(2 * n, hidden, 1, seed);
+            if zero_bias {
+                let (_, _, w2_end) = net.offsets();
+                net.params_mut()[w2_end] = 0.0;
+            }
+            let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 1);
+            let z: Vec<f64> = (0..hidden).map(|_| uniform_sym(&mut rng, 1.0)).collect();
+            let js: Vec<usize> = picks.iter().map(|&p| n + p % n).collect();
+            let (mut many, mut many_pre) = (Vec::new(), Vec::new());
+            net.scalar_from_projection_plus_many(&z, &js, &mut many, Some(&mut many_pre));
+            let mut plain = Vec::new();
+            net.scalar_from_projection_plus_many(&z, &js, &mut plain, None);
+            let (mut one, mut one_pre, mut skip, mut skip_pre) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+            for &j in &js {
+                one.push(net.scalar_from_projection_plus(&z, j, Some(&mut one_pre)));
+                let (v, p) = scalar_skipping(&net, &z, j);
+                skip.push(v);
+                skip_pre.extend(p);
+            }
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            prop_assert_eq!(bits(&many), bits(&one));
+            prop_assert_eq!(bits(&plain), bits(&one));
+            prop_assert_eq!(bits(&many), bits(&skip));
+            prop_assert_eq!(bits(&many_pre), bits(&one_pre));
+            prop_assert_eq!(bits(&many_pre), bits(&skip_pre));
+        }
     }
 
     proptest! {

@@ -54,13 +54,39 @@ impl HistoryEncoder {
     #[inline]
     pub fn greedy(&self, net: &Mlp, g: &Graph, p: NodeId, z: &[f64]) -> (NodeId, f64) {
         let mut best = (p, f64::NEG_INFINITY);
-        for &c in g.closed_neighbourhood(p) {
-            let q = self.value(net, z, c as NodeId, None);
+        self.each_move_value(net, g, p, z, None, |c, q| {
             if q > best.1 {
-                best = (c as NodeId, q);
+                best = (c, q);
             }
-        }
+        });
         best
+    }
+    /// `f(dest, value)` for every move from `p` in closed-neighbourhood
+    /// order (the values of [`HistoryEncoder::value`], several at a time),
+    /// pre-activations appended to `pre_out` if given.
+    #[inline]
+    fn each_move_value(
+        &self,
+        net: &Mlp,
+        g: &Graph,
+        p: NodeId,
+        z: &[f64],
+        mut pre_out: Option<&mut Vec<f64>>,
+        mut f: impl FnMut(NodeId, f64),
+    ) {
+        let mut js = [0usize; 16];
+        for chunk in g.closed_neighbourhood(p).chunks(16) {
+            for (j, &c) in js.iter_mut().zip(chunk) {
+                *j = self.n + c as usize;
+            }
+            let mut dests = chunk.iter();
+            net.scalar_from_projection_plus_each(
+                z,
+                &js[..chunk.len()],
+                pre_out.as_deref_mut(),
+                |q| f(*dests.next().unwrap() as NodeId, q),
+            );
+        }
     }
     /// The history projection of `path[0..]`, recomputed from scratch into `z`.
     pub fn project_path(&self, net: &Mlp, path: &[NodeId], z: &mut Vec<f64>) {
@@ -97,12 +123,10 @@ impl HistoryEncoder {
         p: NodeId,
         z: &[f64],
         out: &mut Vec<f64>,
-        mut pre_out: Option<&mut Vec<f64>>,
+        pre_out: Option<&mut Vec<f64>>,
     ) {
         out.clear();
-        for &c in g.closed_neighbourhood(p) {
-            out.push(self.value(net, z, c as NodeId, pre_out.as_deref_mut()));
-        }
+        self.each_move_value(net, g, p, z, pre_out, |_, q| out.push(q));
     }
 
     /// Adds into `grad` the gradient of `sum_k sum_m go[m] * out_m` where
