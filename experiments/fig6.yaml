@@ -15,7 +15,9 @@
 # same way); optimal_paths (tiny instances only).
 # Exact figures: for the greedy learners' fixed paths (n 2^N numbers per
 # step: up to 3.3 M at N = 15) and FHPE under pre-deployment failures
-# (2^N alive-set rollouts); skipped with a reason where too large.
+# (2^N alive-set rollouts: 330 s at N = 10, doubling with every robot, so
+# FHPE's N = 11-15 cells want --set evaluation.exact=false, Monte Carlo
+# only); skipped with a reason where too large.
 #   cargo run --release -- run experiments/fig6.yaml --out docs/results/fig6
 name: fig6
 seed: 1
