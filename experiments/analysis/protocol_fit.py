@@ -10,10 +10,11 @@ cells with test-time exploration both `ALG eps=E` (Monte Carlo) and
 `ALG greedy` (the same training's exact figure). Training seeds of one group
 are averaged per cell first. Usage:
 
-    experiments/analysis/protocol_fit.py [--table2] GROUP=DIR[,DIR...] ...
+    experiments/analysis/protocol_fit.py [--table2 | --schedules] GROUP=DIR[,DIR...] ...
 
-`--table2` keeps only Table II's cells (pre-deployment failures), for run
-directories that hold both tables.
+`--table2` keeps only Table II's cells (pre-deployment failures),
+`--schedules` only Table III's cells under failure schedules, for run
+directories that hold both tables (or both readings of Table III).
 
 e.g. text=docs/results/learners/table2_learners,docs/results/learners/table2_learners_seed2
 """
@@ -60,8 +61,10 @@ def figures(c):
 
 def main():
     args = sys.argv[1:]
+    flags = {"--table2", "--schedules"}
     table2_only = "--table2" in args
-    for arg in (a for a in args if a != "--table2"):
+    schedules_only = "--schedules" in args
+    for arg in (a for a in args if a not in flags):
         group, dirs = arg.split("=", 1)
         per = defaultdict(list)  # (column, cell id) -> values over seeds
         paper = {}
@@ -69,6 +72,8 @@ def main():
             for c in json.loads((Path(d) / "results.json").read_text())["cells"]:
                 rs = paper_row(c)
                 if rs is None or (table2_only and not c["rho_pre"] > 0):
+                    continue
+                if schedules_only and not c.get("failure_schedule"):
                     continue
                 cid = (c["graph"], c["robots"], c["rho_pre"], c["rho_exec"], str(c.get("failure_schedule")))
                 for col, v in figures(c):
