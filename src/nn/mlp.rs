@@ -329,45 +329,7 @@ impl Mlp {
         j: usize,
         pre_out: Option<&mut Vec<f64>>,
     ) -> f64 {
-        debug_assert_eq!(self.output, 1, "a scalar network");
-        let h = self.hidden;
-        let (w1_end, b1_end, w2_end) = self.offsets();
-        let w1 = self.input_column(j);
-        let b1 = &self.params[w1_end..b1_end];
-        let w2 = &self.params[b1_end..w2_end];
-        let mut acc = self.params[w2_end];
-        let (z, w1, b1, w2) = (&z[..h], &w1[..h], &b1[..h], &w2[..h]);
-        let units = z.iter().zip(w1).zip(b1).zip(w2);
-        match pre_out {
-            None => {
-                for (((&zu, &wu), &bu), &vu) in units {
-                    let a = zu + wu + bu;
-                    acc += relu_term(a, vu);
-                }
-            }
-            Some(out) => {
-                for (((&zu, &wu), &bu), &vu) in units {
-                    let a = zu + wu + bu;
-                    out.push(a);
-                    acc += relu_term(a, vu);
-                }
-            }
-        }
-        acc
-    }
-
-    /// [`Mlp::scalar_from_projection_plus`] for every input column of `js`,
-    /// appended to `out` in that order (pre-activations appended to
-    /// `pre_out` if given, column by column); see
-    /// [`Mlp::scalar_from_projection_plus_each`].
-    pub fn scalar_from_projection_plus_many(
-        &self,
-        z: &[f64],
-        js: &[usize],
-        out: &mut Vec<f64>,
-        pre_out: Option<&mut Vec<f64>>,
-    ) {
-        self.scalar_from_projection_plus_each(z, js, pre_out, |v| out.push(v));
+        self.scalar_columns::<1>(z, &[j], pre_out)[0]
     }
 
     /// [`Mlp::scalar_from_projection_plus`] for every input column of `js`,
@@ -400,13 +362,14 @@ impl Mlp {
                     .scalar_columns::<2>(z, &rest[..2], pre)
                     .into_iter()
                     .for_each(&mut f),
-                _ => f(self.scalar_from_projection_plus(z, rest[0], pre)),
+                _ => f(self.scalar_columns::<1>(z, &rest[..1], pre)[0]),
             }
             rest = &rest[k..];
         }
     }
 
-    /// `K` columns of [`Mlp::scalar_from_projection_plus_many`] side by side.
+    /// `K` columns of [`Mlp::scalar_from_projection_plus_each`] side by side
+    /// (`K = 1`: [`Mlp::scalar_from_projection_plus`]).
     #[inline(always)]
     fn scalar_columns<const K: usize>(
         &self,
@@ -798,9 +761,9 @@ pub(crate) mod tests {
             let z: Vec<f64> = (0..hidden).map(|_| uniform_sym(&mut rng, 1.0)).collect();
             let js: Vec<usize> = picks.iter().map(|&p| n + p % n).collect();
             let (mut many, mut many_pre) = (Vec::new(), Vec::new());
-            net.scalar_from_projection_plus_many(&z, &js, &mut many, Some(&mut many_pre));
+            net.scalar_from_projection_plus_each(&z, &js, Some(&mut many_pre), |v| many.push(v));
             let mut plain = Vec::new();
-            net.scalar_from_projection_plus_many(&z, &js, &mut plain, None);
+            net.scalar_from_projection_plus_each(&z, &js, None, |v| plain.push(v));
             let (mut one, mut one_pre, mut skip, mut skip_pre) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
             for &j in &js {
                 one.push(net.scalar_from_projection_plus(&z, j, Some(&mut one_pre)));
