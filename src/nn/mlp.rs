@@ -345,26 +345,11 @@ impl Mlp {
         mut pre_out: Option<&mut Vec<f64>>,
         mut f: impl FnMut(f64),
     ) {
-        let mut rest = js;
-        while !rest.is_empty() {
-            let k = rest.len().min(4);
-            let pre = pre_out.as_deref_mut();
-            match k {
-                4 => self
-                    .scalar_columns::<4>(z, &rest[..4], pre)
-                    .into_iter()
-                    .for_each(&mut f),
-                3 => self
-                    .scalar_columns::<3>(z, &rest[..3], pre)
-                    .into_iter()
-                    .for_each(&mut f),
-                2 => self
-                    .scalar_columns::<2>(z, &rest[..2], pre)
-                    .into_iter()
-                    .for_each(&mut f),
-                _ => f(self.scalar_columns::<1>(z, &rest[..1], pre)[0]),
-            }
-            rest = &rest[k..];
+        let mut out = [0.0; 16];
+        for chunk in js.chunks(16) {
+            let out = &mut out[..chunk.len()];
+            scalar_columns_into(self, z, chunk, pre_out.as_deref_mut(), out);
+            out.iter().for_each(|&v| f(v));
         }
     }
 
@@ -417,7 +402,7 @@ impl Mlp {
     /// into `grad` and writes `d out / d pre * go` into `dpre` (the gradient
     /// at the first-layer projection, 0 at inactive units), so the caller
     /// can send it to the input columns ([`Mlp::add_to_input_column`]).
-    #[inline]
+    #[inline(always)]
     pub fn backward_scalar_from_pre(
         &self,
         pre: &[f64],
@@ -636,6 +621,37 @@ fn relu_term(a: f64, w: f64) -> f64 {
 }
 
 super::simd::avx2_dispatch!(
+    /// The body of [`Mlp::scalar_from_projection_plus_each`]: the values of
+    /// the columns `js` into `out`, up to four side by side. Compiled for
+    /// AVX2 the four accumulators share one register; each lane performs
+    /// the one-column pass's operations in its order, so the bits are the
+    /// same.
+    fn scalar_columns_into / scalar_columns_into_portable(
+        net: &Mlp,
+        z: &[f64],
+        js: &[usize],
+        pre_out: Option<&mut Vec<f64>>,
+        out: &mut [f64],
+    ) {
+        let mut pre_out = pre_out;
+        let mut done = 0;
+        while done < js.len() {
+            let k = (js.len() - done).min(4);
+            let rest = &js[done..];
+            let pre = pre_out.as_deref_mut();
+            let o = &mut out[done..done + k];
+            match k {
+                4 => o.copy_from_slice(&net.scalar_columns::<4>(z, &rest[..4], pre)),
+                3 => o.copy_from_slice(&net.scalar_columns::<3>(z, &rest[..3], pre)),
+                2 => o.copy_from_slice(&net.scalar_columns::<2>(z, &rest[..2], pre)),
+                _ => o.copy_from_slice(&net.scalar_columns::<1>(z, &rest[..1], pre)),
+            }
+            done += k;
+        }
+    }
+);
+
+super::simd::avx2_dispatch!(
     /// `out = b2 + W2 act` for the unit-major `W2` (one row of `out.len()`
     /// weights per hidden unit), adding the rows of the active units
     /// (`act_u > 0`) in unit order: contiguous, vectorisable, and the same
@@ -764,6 +780,9 @@ pub(crate) mod tests {
             net.scalar_from_projection_plus_each(&z, &js, Some(&mut many_pre), |v| many.push(v));
             let mut plain = Vec::new();
             net.scalar_from_projection_plus_each(&z, &js, None, |v| plain.push(v));
+            // the portable copy of the (AVX2-dispatched) loop
+            let (mut portable, mut portable_pre) = (vec![0.0; js.len()], Vec::new());
+            scalar_columns_into_portable(&net, &z, &js, Some(&mut portable_pre), &mut portable);
             let (mut one, mut one_pre, mut skip, mut skip_pre) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
             for &j in &js {
                 one.push(net.scalar_from_projection_plus(&z, j, Some(&mut one_pre)));
@@ -777,6 +796,8 @@ pub(crate) mod tests {
             prop_assert_eq!(bits(&many), bits(&skip));
             prop_assert_eq!(bits(&many_pre), bits(&one_pre));
             prop_assert_eq!(bits(&many_pre), bits(&skip_pre));
+            prop_assert_eq!(bits(&portable), bits(&many));
+            prop_assert_eq!(bits(&portable_pre), bits(&many_pre));
         }
     }
 
