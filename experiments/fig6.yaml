@@ -6,13 +6,15 @@
 # data; these are the middle of Table II's and the smallest of Table III's
 # columns).
 # Algorithms: v2dn (the paper's), vdn, fhpe (sequential allocation: linear
-# in N). Not here: resilient_planner and adaptive_planner (they plan over
-# the 2^N alive sets: refused beyond their dense limit, and at N >= 10 far
-# beyond this run's time budget; the planners' scaling is another issue);
-# milp (needs the `milp` build; one MILP per step and robot team of 15);
-# ce_pg, msac_searcher (fit, but outside this run's time budget: add them
-# with --set 'sweep.algorithm=[...]'); pd_fac, drl_searcher (the same: add them the
-# same way); optimal_paths (tiny instances only).
+# in N), resilient_planner (exact alive-set planning up to 8 robots, sampled
+# failure histories beyond: docs/planners.md, "Scale"). Not here:
+# adaptive_planner (re-plans with the exact mode: refused beyond 8 robots);
+# milp (needs the `milp` build, and one MILP per step, alive team and Monte
+# Carlo run: about 0.4 s per episode at N = 15, so 1000 runs x 30 cells is
+# beyond this run's budget; experiments/planners_scale_n15.yaml runs it);
+# ce_pg, msac_searcher, pd_fac, drl_searcher (they fit, but each costs 4-10
+# times V2DN's 46 CPU-min for the 30 cells: add them with
+# --set 'sweep.algorithm=[...]'); optimal_paths (tiny instances only).
 # Exact figures: for the greedy learners' fixed paths (n 2^N numbers per
 # step: up to 3.3 M at N = 15) and FHPE under pre-deployment failures
 # (2^N alive-set rollouts: 330 s at N = 10, doubling with every robot, so
@@ -38,3 +40,4 @@ sweep:
     - {v2dn: {epochs: 30000}}
     - {vdn: {epochs: 30000}}
     - fhpe
+    - resilient_planner

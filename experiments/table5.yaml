@@ -8,8 +8,14 @@
 # where the policy is fixed paths (and for the deterministic planners under
 # pre-deployment failures: one rollout per alive set).
 # Learners train against the reactive target; V2DN under the cell's
-# failures, the others without. The planners' belief models the target as
-# a random walk (they cannot know the reactive rule's future inputs).
+# failures, the others without. FHPE's belief models the target as a random
+# walk. resilient_planner optimises its fixed paths against the exact E[T]
+# under the reactive rule (with fixed paths the target's reaction depends
+# only on where the planned robots are, so the planner's objective is the
+# scored one), and adaptive_planner re-plans on the target's posterior under
+# the same rule. adaptive_planner is run on the pre-deployment cells only:
+# under per-step failures every episode re-plans (one MUSEUM N = 5 cell ran
+# over 10 CPU-min and was stopped).
 # Algorithms: v2dn (the paper's column), vdn, ce_pg, msac_searcher, pd_fac,
 # drl_searcher, fhpe,
 # resilient_planner, adaptive_planner. Not here: milp (needs the `milp`
