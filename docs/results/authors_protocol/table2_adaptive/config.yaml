@@ -58,14 +58,25 @@ sweep:
         - 67
         - 68
         - 69
+  - - office
+    - 44
+    - motion: random_walk
+      start:
+        node: 54
+      training_start:
+        uniform_over:
+        - 47
+        - 48
+        - 54
+        - 55
+        - 59
   robots.count:
   - 3
   - 4
+  - 5
   failure.predeployment:
   - 0.1
   - 0.2
   - 0.3
   algorithm:
-  - fhpe
-  - resilient_planner
   - adaptive_planner
