@@ -5,16 +5,17 @@
 # rho = 0.04 (choice: the paper's Fig. 6 values are not in the shared paper
 # data; these are the middle of Table II's and the smallest of Table III's
 # columns).
-# Algorithms: v2dn (the paper's), vdn, fhpe (sequential allocation: linear
-# in N), resilient_planner (exact alive-set planning up to 8 robots, sampled
-# failure histories beyond: docs/planners.md, "Scale"). Not here:
-# adaptive_planner (re-plans with the exact mode: refused beyond 8 robots);
-# milp (needs the `milp` build, and one MILP per step, alive team and Monte
-# Carlo run: about 0.4 s per episode at N = 15, so 1000 runs x 30 cells is
-# beyond this run's budget; experiments/planners_scale_n15.yaml runs it);
-# ce_pg, msac_searcher, pd_fac, drl_searcher (they fit, but each costs 4-10
-# times V2DN's 46 CPU-min for the 30 cells: add them with
-# --set 'sweep.algorithm=[...]'); optimal_paths (tiny instances only).
+# Algorithms: v2dn (the paper's), vdn, ce_pg, msac_searcher, drl_searcher,
+# pd_fac (the last four train without failures, one training per team size),
+# fhpe (sequential allocation: linear in N), resilient_planner (exact
+# alive-set planning up to 8 robots, sampled failure histories beyond:
+# docs/planners.md, "Scale"). scripts/regenerate-issue16-results runs each
+# as its own job (fig6_v2dn, fig6_vdn, fig6_ce_pg, ...; 5-60 CPU-min each).
+# Not here: adaptive_planner (re-plans with the exact mode: refused beyond
+# 8 robots); milp (needs the `milp` build, and one MILP per step, alive team
+# and Monte Carlo run: about 0.4 s per episode at N = 15, so 1000 runs x 30
+# cells is beyond this run's budget; experiments/planners_scale_n15.yaml
+# runs it); optimal_paths (tiny instances only).
 # Exact figures: for the greedy learners' fixed paths (n 2^N numbers per
 # step: up to 3.3 M at N = 15) and FHPE under pre-deployment failures
 # (2^N alive-set rollouts: 330 s at N = 10, doubling with every robot, so
@@ -39,5 +40,9 @@ sweep:
   algorithm:
     - {v2dn: {epochs: 30000}}
     - {vdn: {epochs: 30000}}
+    - {ce_pg: {epochs: 30000}}
+    - {msac_searcher: {epochs: 30000}}
+    - {drl_searcher: {epochs: 30000}}
+    - {pd_fac: {epochs: 30000}}
     - fhpe
     - resilient_planner
