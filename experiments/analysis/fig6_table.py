@@ -49,7 +49,7 @@ def trend(values):
 def main(dirs):
     if not dirs:
         sys.exit(__doc__)
-    table = defaultdict(dict)  # model -> (alg, N) -> (value, text)
+    table = defaultdict(dict)  # model -> (alg, N) -> ((value, half-width), text)
     for d in dirs:
         run = Path(d)
         if not (run / "results.csv").is_file():
