@@ -84,8 +84,18 @@ impl SparseDelta {
             mark: vec![false; n],
         }
     }
-    /// Back to zero.
-    pub fn clear(&mut self, n: usize, ns: usize) {
+    /// Back to zero (entries outside `sets` are zero already).
+    pub fn clear(&mut self, n: usize, sets: &[usize]) {
+        for &u in &self.supp {
+            for &a in sets {
+                self.data[a * n + u] = 0.0;
+            }
+            self.mark[u] = false;
+        }
+        self.supp.clear();
+    }
+    /// Back to zero in every alive set (after a search over other sets).
+    pub fn clear_all(&mut self, n: usize, ns: usize) {
         for &u in &self.supp {
             for a in 0..ns {
                 self.data[a * n + u] = 0.0;
@@ -102,19 +112,19 @@ impl SparseDelta {
         }
     }
     /// A copy of `o`.
-    pub fn copy_from(&mut self, o: &SparseDelta, n: usize, ns: usize) {
-        self.clear(n, ns);
+    pub fn copy_from(&mut self, o: &SparseDelta, n: usize, sets: &[usize]) {
+        self.clear(n, sets);
         for &u in &o.supp {
             self.touch(u);
-            for a in 0..ns {
+            for &a in sets {
                 self.data[a * n + u] = o.data[a * n + u];
             }
         }
     }
     /// Sum of every entry.
-    pub fn sum(&self, n: usize, ns: usize) -> f64 {
+    pub fn sum(&self, n: usize, sets: &[usize]) -> f64 {
         let mut acc = 0.0;
-        for a in 0..ns {
+        for &a in sets {
             for &u in &self.supp {
                 acc += self.data[a * n + u];
             }
@@ -122,9 +132,9 @@ impl SparseDelta {
         acc
     }
     /// `w . self`.
-    pub fn dot(&self, w: &[f64], n: usize, ns: usize) -> f64 {
+    pub fn dot(&self, w: &[f64], n: usize, sets: &[usize]) -> f64 {
         let mut acc = 0.0;
-        for a in 0..ns {
+        for &a in sets {
             for &u in &self.supp {
                 acc += self.data[a * n + u] * w[a * n + u];
             }
@@ -277,6 +287,18 @@ impl<'a> Dense<'a> {
         self.zero(dst, pos);
     }
 
+    /// The alive sets where a change of robot `r`'s nodes can make a
+    /// difference: with no scheduled failures and `r` never failing in
+    /// execution, mass never leaves the sets containing `r`, so only those
+    /// (in increasing order); otherwise every set. [`SparseDelta`]'s entries
+    /// outside them stay zero, so skipping them changes no bit.
+    pub fn delta_sets(&self, r: usize) -> Vec<usize> {
+        let closed = self.exec[r] == 0.0 && !self.sched.iter().any(|&x| x);
+        (0..self.ns)
+            .filter(|&a| !closed || a >> r & 1 == 1)
+            .collect()
+    }
+
     /// True if `L_t` depends on the robots' nodes at `t` only (no reactive
     /// target, no swap rule): then [`SparseDelta`] applies.
     pub fn local(&self) -> bool {
@@ -285,13 +307,13 @@ impl<'a> Dense<'a> {
 
     /// `out = Y delta` on the support of `delta` (failures, schedule, motion;
     /// no capture), for [`Dense::local`] scenarios.
-    pub fn y_sparse(&self, t: u32, delta: &mut SparseDelta, out: &mut SparseDelta) {
+    pub fn y_sparse(&self, t: u32, sets: &[usize], delta: &mut SparseDelta, out: &mut SparseDelta) {
         let n = self.n;
         let ns = self.ns;
         for r in 0..self.nr {
             let p = self.exec[r];
             if p > 0.0 {
-                for a in 0..ns {
+                for &a in sets {
                     if a >> r & 1 == 1 {
                         let b = a & !(1 << r);
                         for &u in &delta.supp {
@@ -328,14 +350,14 @@ impl<'a> Dense<'a> {
                 }
             }
         }
-        out.clear(n, ns);
+        out.clear(n, sets);
         for &u in &delta.supp {
             let (lo, hi) = (self.succ_start[u], self.succ_start[u + 1]);
             for &v in &self.succ_v[lo..hi] {
                 out.touch(v as usize);
             }
         }
-        for a in 0..ns {
+        for &a in sets {
             let base = a * n;
             if a == 0 && !self.sensors_at_start {
                 for &u in &delta.supp {
@@ -367,13 +389,14 @@ impl<'a> Dense<'a> {
         old: NodeId,
         pos: &[NodeId],
         alpha: &[f64],
+        sets: &[usize],
         out: &mut SparseDelta,
     ) {
         let n = self.n;
-        out.copy_from(y, n, self.ns);
+        out.copy_from(y, n, sets);
         out.touch(x);
         out.touch(old);
-        for a in 0..self.ns {
+        for &a in sets {
             let base = a * n;
             if a == 0 && !self.sensors_at_start {
                 continue;

@@ -6,6 +6,7 @@
 //! - [`resilient`]: fixed paths optimised against the exact failure-aware `E[T]`;
 //! - [`adaptive`]: `resilient`'s paths re-planned for the survivors;
 //! - [`optimal_paths`]: the best joint fixed-path plan by enumeration (tiny instances);
+//! - [`reroute`]: `resilient`'s whole-path re-route of one robot (a linearised best response);
 //! - [`dense`]: the incremental exact evaluator the planners search with;
 //! - [`sampled`]: `resilient`'s scalable mode on sampled failure histories;
 //! - [`memo`]: history planners, their decision memo and the per-run registry;
@@ -18,5 +19,6 @@ pub mod fhpe;
 pub mod memo;
 pub mod milp;
 pub mod optimal_paths;
+pub mod reroute;
 pub mod resilient;
 pub mod sampled;

@@ -41,6 +41,7 @@
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
 use super::dense::{dense_exact_reason, Dense, SparseDelta, Tables, MAX_DENSE_ROBOTS};
+use super::reroute;
 use super::sampled::{self, Sampled};
 use crate::algo::{Algorithm, ParamProblems, PrepareContext, Prepared};
 use crate::exact::{self, ExactLimits};
@@ -80,6 +81,14 @@ pub struct ResilientPlannerParams {
     /// re-routed at random, then a local search around it), each kept only
     /// if the exact `E[T]` strictly improves; 0 for none.
     pub kicks: usize,
+    /// Rounds of whole-path re-routes: each robot's route re-planned by a
+    /// linearised best response to the others (`reroute`), descended from
+    /// and kept only on a strict exact gain; 0 for none.
+    pub reroutes: usize,
+    /// Guided kicks: re-route one robot's stretch of 6-30 steps by the
+    /// linearised best response (`reroute`), descend around it, keep only on
+    /// a strict exact gain; 0 for none.
+    pub guided_kicks: usize,
 }
 
 /// `resilient_planner.mode`: how plans are scored.
@@ -151,6 +160,8 @@ impl Default for ResilientPlannerParams {
             sampled_rebuilds: 1,
             exchanges: 0,
             kicks: 0,
+            reroutes: 0,
+            guided_kicks: 0,
         }
     }
 }
@@ -181,6 +192,10 @@ pub struct PlanStats {
     pub exchange_candidates: u64,
     /// Kicks of the iterated local search that improved the plan.
     pub kicks_kept: usize,
+    /// Whole-path re-routes that improved the plan.
+    pub reroutes_kept: usize,
+    /// Guided kicks that improved the plan.
+    pub guided_kept: usize,
 }
 
 impl Algorithm for ResilientPlanner {
@@ -261,6 +276,12 @@ impl Algorithm for ResilientPlanner {
         }
         if self.0.kicks > 0 {
             extras.insert("kicks_kept".into(), stats.kicks_kept.into());
+        }
+        if self.0.guided_kicks > 0 {
+            extras.insert("guided_kicks_kept".into(), stats.guided_kept.into());
+        }
+        if self.0.reroutes > 0 {
+            extras.insert("reroutes_kept".into(), stats.reroutes_kept.into());
         }
         if approx {
             extras.insert("polish_evaluations".into(), stats.polish_evaluations.into());
@@ -348,6 +369,7 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
         );
     }
     iterated_local_search(&mut d, &mut tables, p, &mut stats);
+    reroute_rounds(&mut d, &mut tables, p, &mut stats);
     // ruin and recreate: re-build one robot's path against the others,
     // descend from its windows (others' as changes reach them), keep if better
     let rebuild_h = p.rebuild_horizon.unwrap_or(p.construct_horizon).max(1);
@@ -389,6 +411,51 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
         }
     }
     (paths, stats)
+}
+
+/// `p.reroutes` rounds: every robot's whole route re-planned by
+/// [`reroute::Others::route`] against the others, descended from (its windows
+/// first) and kept on a strict exact gain; stops early once a round keeps none.
+fn reroute_rounds(
+    d: &mut Dense,
+    tables: &mut Tables,
+    p: &ResilientPlannerParams,
+    stats: &mut PlanStats,
+) {
+    for _ in 0..p.reroutes {
+        let mut better = false;
+        for r in 0..d.nr {
+            let Some(others) = reroute::Others::new(d.s, &tables.paths, r) else {
+                return;
+            };
+            let tm = d.s.t_max as usize;
+            if tm == 0 {
+                return;
+            }
+            let mut route = tables.paths[r].clone();
+            route[1..].copy_from_slice(&others.route(d.s, &tables.paths[r], 1, tm));
+            if route == tables.paths[r] {
+                continue;
+            }
+            let mut cand = tables.paths.clone();
+            cand[r] = route;
+            let mut t2 = Tables::new(d, cand);
+            let start = Start {
+                robot: Some(r),
+                ..Start::ALL
+            };
+            local_search_in(d, &mut t2, p.window.max(1), p.max_sweeps, stats, start);
+            let cur = tables.mean_capture_time();
+            if t2.mean_capture_time() < cur - 1e-10 * cur.max(1.0) {
+                *tables = t2;
+                stats.reroutes_kept += 1;
+                better = true;
+            }
+        }
+        if !better {
+            break;
+        }
+    }
 }
 
 /// Robots `r1` and `r2` exchange their nodes at every step after `t`.
@@ -623,11 +690,16 @@ struct Window<'b> {
     candidates: u64,
 }
 
-/// Iterated local search: `p.kicks` times, re-route one robot's stretch of
-/// 3-12 steps by a random walk that re-joins its path (a fixed-seed
-/// generator: deterministic), descend from there (only windows near the
-/// kick are re-examined at first), and keep the result only if the exact
-/// `E[T]` strictly improves.
+/// Iterated local search: `p.kicks` random and `p.guided_kicks` guided
+/// kicks, interleaved evenly. A random kick re-routes one robot's stretch of
+/// 3-12 steps by a random walk that re-joins its path; a guided one
+/// re-routes a stretch of 6-30 steps by the linearised best response
+/// ([`reroute::Others::route`]). Fixed-seed generators pick robot, start,
+/// length and walk (deterministic). Each kick is followed by a descent that
+/// examines at first only the kicked robot's windows near the kick (window
+/// `p.window` after a random kick, at most 3 after a guided one: measured
+/// best per CPU second, docs/planners.md), and the result is kept only if
+/// the exact `E[T]` strictly improves (else the tables are restored).
 fn iterated_local_search(
     d: &mut Dense,
     tb: &mut Tables,
@@ -640,46 +712,80 @@ fn iterated_local_search(
     if tm < 2 || d.nr == 0 {
         return;
     }
-    let mut state = 0x9E37_79B9_7F4A_7C15u64;
-    let mut next = move |m: usize| -> usize {
-        state = crate::rng::mix(state);
-        (state % m as u64) as usize
-    };
-    for _ in 0..p.kicks {
-        let r = next(d.nr);
-        let len = 3 + next(10);
-        let a = 1 + next(tm);
-        let b = (a + len - 1).min(tm);
-        let rejoin = (b < tm).then(|| tb.paths[r][b + 1]);
-        let mut walk = Vec::with_capacity(b + 1 - a);
-        let mut from = tb.paths[r][a - 1];
-        for t in a..=b {
-            let moves: Vec<NodeId> = g
-                .closed_neighbourhood(from)
-                .iter()
-                .map(|&x| x as NodeId)
-                .filter(|&x| rejoin.is_none_or(|y| g.distance(x, y) as usize <= b + 1 - t))
-                .collect();
-            from = moves[next(moves.len())];
-            walk.push(from);
+    let generator = |seed: u64| {
+        let mut state = seed;
+        move |m: usize| -> usize {
+            state = crate::rng::mix(state);
+            (state % m as u64) as usize
         }
+    };
+    let mut next = generator(0x9E37_79B9_7F4A_7C15);
+    let mut next_guided = generator(0x2545_F491_4F6C_DD1D);
+    let guided_total = if reroute::applies(s) {
+        p.guided_kicks
+    } else {
+        0
+    };
+    let total = p.kicks + guided_total;
+    let mut cache: Vec<Option<reroute::Others>> = (0..d.nr).map(|_| None).collect();
+    for i in 0..total {
+        // Bresenham: the guided kicks spread evenly among the random ones
+        let guided = (i + 1) * guided_total / total > i * guided_total / total;
+        let (r, a, b, walk) = if guided {
+            let r = next_guided(d.nr);
+            let len = 6 + next_guided(25);
+            let a = 1 + next_guided(tm);
+            let b = (a + len - 1).min(tm);
+            if !cache[r].as_ref().is_some_and(|o| o.matches(&tb.paths)) {
+                cache[r] = reroute::Others::new(s, &tb.paths, r);
+            }
+            let Some(others) = cache[r].as_ref() else {
+                continue;
+            };
+            (r, a, b, others.route(s, &tb.paths[r], a, b))
+        } else {
+            let r = next(d.nr);
+            let len = 3 + next(10);
+            let a = 1 + next(tm);
+            let b = (a + len - 1).min(tm);
+            let rejoin = (b < tm).then(|| tb.paths[r][b + 1]);
+            let mut walk = Vec::with_capacity(b + 1 - a);
+            let mut from = tb.paths[r][a - 1];
+            for t in a..=b {
+                let moves: Vec<NodeId> = g
+                    .closed_neighbourhood(from)
+                    .iter()
+                    .map(|&x| x as NodeId)
+                    .filter(|&x| rejoin.is_none_or(|y| g.distance(x, y) as usize <= b + 1 - t))
+                    .collect();
+                from = moves[next(moves.len())];
+                walk.push(from);
+            }
+            (r, a, b, walk)
+        };
         if walk[..] == tb.paths[r][a..=b] {
             continue;
         }
         let before = tb.mean_capture_time();
         let saved = tb.clone();
         tb.apply(d, r, a, &walk);
-        // a descent around the kick (only windows near it at first)
-        let w = p.window.max(1);
+        let w = if guided {
+            p.window.clamp(1, 3)
+        } else {
+            p.window.max(1)
+        };
         let reach = w + 2;
-        let region = (a.saturating_sub(reach).max(1), (b + reach).min(tm));
         let start = Start {
-            steps: Some(region),
-            robot: None,
+            steps: Some((a.saturating_sub(reach).max(1), (b + reach).min(tm))),
+            robot: Some(r),
         };
         local_search_in(d, tb, w, p.max_sweeps, stats, start);
         if tb.mean_capture_time() < before - 1e-10 * before.max(1.0) {
-            stats.kicks_kept += 1;
+            if guided {
+                stats.guided_kept += 1;
+            } else {
+                stats.kicks_kept += 1;
+            }
         } else {
             *tb = saved;
         }
@@ -730,6 +836,8 @@ fn local_search_in(
     let mut scratch = vec![0.0; len];
     let mut deltas = vec![SparseDelta::new(d.n, d.ns); max_window + 1];
     let mut ys = vec![SparseDelta::new(d.n, d.ns); max_window + 1];
+    let sets: Vec<Vec<usize>> = (0..nr).map(|r| d.delta_sets(r)).collect();
+    let mut searched_for: Option<usize> = None;
     // "don't look" bits: a window start is re-examined only after a change
     // nearby in time (of any robot) since it was last examined
     let (lo, hi) = start.steps.unwrap_or((1, tm));
@@ -768,6 +876,13 @@ fn local_search_in(
                         candidates: 0,
                     };
                     if d.local() {
+                        if searched_for != Some(r) {
+                            // the buffers hold zeros outside `sets[r]` only after this
+                            for x in deltas.iter_mut().chain(ys.iter_mut()) {
+                                x.clear_all(d.n, d.ns);
+                            }
+                            searched_for = Some(r);
+                        }
                         let cur = tb.mean_capture_time();
                         let mut sw = SparseWindow {
                             r,
@@ -778,9 +893,10 @@ fn local_search_in(
                             walk: vec![0; l],
                             deltas: &mut deltas,
                             ys: &mut ys,
+                            sets: &sets[r],
                             candidates: 0,
                         };
-                        sw.deltas[0].clear(d.n, d.ns);
+                        sw.deltas[0].clear(d.n, sw.sets);
                         sparse_dfs(d, tb, &mut sw, 0, 0.0);
                         w.candidates = sw.candidates;
                         w.best_walk = sw.best_walk;
@@ -821,6 +937,8 @@ struct SparseWindow<'b> {
     walk: Vec<NodeId>,
     deltas: &'b mut Vec<SparseDelta>,
     ys: &'b mut Vec<SparseDelta>,
+    /// The alive sets robot `r`'s change can reach ([`Dense::delta_sets`]).
+    sets: &'b [usize],
     candidates: u64,
 }
 
@@ -857,14 +975,14 @@ fn sparse_dfs(d: &mut Dense, tb: &Tables, w: &mut SparseWindow, k: usize, acc: f
     let s = d.s;
     let tm = s.t_max as usize;
     let g = &*s.graph;
-    let (n, ns) = (d.n, d.ns);
+    let n = d.n;
     let t = w.a + k;
     let r = w.r;
     let (_, _, moves) = window_moves(g, &tb.paths, r, (w.a, w.b), k, &w.walk, tm);
     let old = tb.paths[r][t];
     {
         let (dl, _) = w.deltas.split_at_mut(k + 1);
-        d.y_sparse(t as u32, &mut dl[k], &mut w.ys[k]);
+        d.y_sparse(t as u32, w.sets, &mut dl[k], &mut w.ys[k]);
     }
     let mut pos: Vec<NodeId> = tb.paths.iter().map(|q| q[t]).collect();
     for x in moves {
@@ -873,18 +991,18 @@ fn sparse_dfs(d: &mut Dense, tb: &Tables, w: &mut SparseWindow, k: usize, acc: f
         {
             let (lo, hi) = w.deltas.split_at_mut(k + 1);
             let _ = lo;
-            d.delta_capture(&w.ys[k], r, x, old, &pos, tb.alpha(t), &mut hi[0]);
+            d.delta_capture(&w.ys[k], r, x, old, &pos, tb.alpha(t), w.sets, &mut hi[0]);
         }
         if t == w.b {
             w.candidates += 1;
-            let change = acc + w.deltas[k + 1].dot(tb.backward(t), n, ns);
+            let change = acc + w.deltas[k + 1].dot(tb.backward(t), n, w.sets);
             if change < w.best {
                 w.best = change;
                 w.best_walk = w.walk.clone();
             }
         } else {
             let here = if t < tm {
-                w.deltas[k + 1].sum(n, ns)
+                w.deltas[k + 1].sum(n, w.sets)
             } else {
                 0.0
             };

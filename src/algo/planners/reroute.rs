@@ -1,0 +1,179 @@
+//! Whole-path re-routing of one robot by a linearised best response
+//! (`resilient_planner.reroutes`, issue 14).
+//!
+//! The window moves of the local search change a few steps of one path; a
+//! robot whose whole route is in the wrong part of the graph needs a move
+//! that re-plans all of it at once. This module proposes such a route in
+//! one dynamic programme over `(t, node)`:
+//! 1. the team without robot `r` is evaluated exactly (its forward vectors
+//!    `M_t(A', v)` and backward covectors `W_t(A', v)` over the others'
+//!    alive sets `A'`);
+//! 2. robot `r` alive at `t` (probability `(1 - rho_pre) (1 - rho_exec)^t`)
+//!    standing on `w` catches `M_t(A', w)`, worth `W_t(A', w)` steps each:
+//!    the first-order gain `G_t(w) = sum_A' M_t(A', w) W_t(A', w)`;
+//! 3. arriving from `v`, the mass it caught at `v` one step before and that
+//!    would have moved to `w` is not there again: `C_t(v, w) = sum_A'
+//!    M_{t-1}(A', v) Gamma(v, w) W_t(A', w)` where no other robot of `A'`
+//!    stands on `w` (so staying does not count a resting target twice);
+//! 4. the walk from `r`'s start maximising `sum_t (G_t - C_t)` is found by
+//!    Viterbi (ties: the smallest node index); for a stretch `a..=b` of the
+//!    path, the walk from `r`'s node at `a - 1` that re-joins it at `b + 1`.
+//!
+//! The gain is only a proposal: the planner scores the route exactly,
+//! descends from it and keeps it on a strict exact gain. It applies to the
+//! scenarios the dense evaluator handles locally (a non-reactive target,
+//! `node` capture), `withdraw` failures and independent per-step (not
+//! scheduled) failures; elsewhere it proposes nothing.
+
+#![allow(clippy::needless_range_loop)]
+
+use super::dense::{Dense, Tables};
+use crate::graph::NodeId;
+use crate::model::{CaptureRule, ExecFailures, Scenario};
+
+/// The scenario without robot `r` (its start and failure probabilities removed).
+fn without(s: &Scenario, r: usize) -> Option<Scenario> {
+    let mut o = s.clone();
+    o.starts.remove(r);
+    o.failure.predeployment.remove(r);
+    match &mut o.failure.in_execution {
+        ExecFailures::PerStep(p) => {
+            p.remove(r);
+        }
+        ExecFailures::Schedule(_) => return None,
+    }
+    Some(o)
+}
+
+/// Robot `r`'s probability of functioning at `t = 0..=t_max`.
+fn survival(s: &Scenario, r: usize) -> Vec<f64> {
+    let per_step = match &s.failure.in_execution {
+        ExecFailures::PerStep(p) => p[r],
+        ExecFailures::Schedule(_) => 0.0,
+    };
+    let mut alive = 1.0 - s.failure.predeployment[r];
+    (0..=s.t_max)
+        .map(|t| {
+            if t > 0 {
+                alive *= 1.0 - per_step;
+            }
+            alive
+        })
+        .collect()
+}
+
+/// Does the linearisation apply to `s` (a local, `withdraw`, per-step scenario)?
+pub fn applies(s: &Scenario) -> bool {
+    !s.target.motion.is_reactive()
+        && s.capture == CaptureRule::Node
+        && !s.failure.sensors()
+        && matches!(s.failure.in_execution, ExecFailures::PerStep(_))
+}
+
+/// The exact tables of the team without robot `r`, for [`Others::route`].
+pub struct Others {
+    r: usize,
+    rest: Tables,
+    ns: usize,
+    alive: Vec<f64>,
+}
+
+impl Others {
+    /// The team of `paths` without robot `r`; `None` where the
+    /// linearisation does not apply ([`applies`]).
+    pub fn new(s: &Scenario, paths: &[Vec<NodeId>], r: usize) -> Option<Self> {
+        if !applies(s) {
+            return None;
+        }
+        let others = without(s, r)?;
+        let mut rest: Vec<Vec<NodeId>> = paths.to_vec();
+        rest.remove(r);
+        let mut d = Dense::new(&others);
+        Some(Others {
+            r,
+            ns: d.ns,
+            rest: Tables::new(&mut d, rest),
+            alive: survival(s, r),
+        })
+    }
+
+    /// True if `paths` puts the other robots where these tables have them.
+    pub fn matches(&self, paths: &[Vec<NodeId>]) -> bool {
+        let mut others = paths.iter().enumerate().filter(|&(j, _)| j != self.r);
+        self.rest
+            .paths
+            .iter()
+            .all(|p| others.next().map(|(_, q)| q) == Some(p))
+    }
+
+    /// Robot `r`'s best walk for steps `a..=b` by the linearised gain, from
+    /// its node at `a - 1` on `path` and re-joining `path` at `b + 1` (free
+    /// at `t_max`); `1 <= a <= b <= t_max`.
+    pub fn route(&self, s: &Scenario, path: &[NodeId], a: usize, b: usize) -> Vec<NodeId> {
+        let g = &*s.graph;
+        let (n, ns, tm) = (s.num_nodes(), self.ns, s.t_max as usize);
+        let last = (b + 1).min(tm);
+        let mut value = vec![f64::NEG_INFINITY; n];
+        value[path[a - 1]] = 0.0;
+        let mut from: Vec<Vec<u32>> = vec![vec![0; n]; last + 1 - a];
+        let mut next = vec![0.0; n];
+        let mut occupied = vec![false; ns * n];
+        let mut succ: Vec<(NodeId, f64)> = Vec::new();
+        for t in a..=last {
+            let tb = &self.rest;
+            let (m, m_prev, w) = (tb.forward(t), tb.forward(t - 1), tb.backward(t));
+            occupied.iter_mut().for_each(|x| *x = false);
+            for set in 0..ns {
+                for (j, p) in tb.paths.iter().enumerate() {
+                    if set >> j & 1 == 1 {
+                        occupied[set * n + p[t]] = true;
+                    }
+                }
+            }
+            let gain: Vec<f64> = (0..n)
+                .map(|v| (0..ns).map(|set| m[set * n + v] * w[set * n + v]).sum())
+                .collect();
+            next.iter_mut().for_each(|x| *x = f64::NEG_INFINITY);
+            for v in 0..n {
+                if value[v] == f64::NEG_INFINITY {
+                    continue;
+                }
+                succ.clear();
+                s.target
+                    .motion
+                    .for_each_successor(g, v, |y, p| succ.push((y, p)));
+                for &x in g.closed_neighbourhood(v) {
+                    let x = x as NodeId;
+                    // the re-joining walk must reach path[b + 1] in time
+                    if b < tm && g.distance(x, path[b + 1]) as usize > b + 1 - t {
+                        continue;
+                    }
+                    let p = succ.iter().find(|&&(y, _)| y == x).map_or(0.0, |&(_, p)| p);
+                    let moved: f64 = (0..ns)
+                        .filter(|&set| !occupied[set * n + x])
+                        .map(|set| m_prev[set * n + v] * p * w[set * n + x])
+                        .sum();
+                    let cand = value[v] + self.alive[t] * (gain[x] - moved);
+                    // strict: the smallest predecessor wins ties
+                    if cand > next[x] {
+                        next[x] = cand;
+                        from[t - a][x] = v as u32;
+                    }
+                }
+            }
+            std::mem::swap(&mut value, &mut next);
+        }
+        // the end node at `last` (the re-joining node, or the best, smallest on ties)
+        let end = if b < tm {
+            path[b + 1]
+        } else {
+            (0..n).fold(0, |e, v| if value[v] > value[e] { v } else { e })
+        };
+        let mut walk = vec![end; last + 1 - a];
+        for t in (a + 1..=last).rev() {
+            walk[t - 1 - a] = from[t - a][walk[t - a]] as NodeId;
+        }
+        walk.truncate(b + 1 - a);
+        walk
+    }
+}
