@@ -262,47 +262,64 @@ fn resilient_planner_gap_to_optimum() {
     assert!(optimal >= 50, "optimal in only {optimal}");
 }
 
-/// The opt-in moves (rebuilds with their own look-ahead, kicks) start from
-/// the default search's plan and keep a change only on a strict exact gain,
-/// so they never end worse than the default; on random instances they must
-/// also find something.
+/// The opt-in moves (rebuilds with their own look-ahead, random and guided
+/// kicks, whole-path re-routes) start from the default search's plan and
+/// keep a change only on a strict exact gain, so they never end worse than
+/// the default; on random instances each must also find something.
 #[test]
-fn rebuilds_and_kicks_never_worsen_the_default_plan() {
+fn rebuilds_kicks_and_reroutes_never_worsen_the_default_plan() {
     let exact_e = |s: &Scenario, p: &ResilientPlannerParams| {
         let (pl, _) = plan(s, p);
         exact::evaluate(s, &pl, &ExactLimits::default())
             .unwrap()
             .mean_capture_time
     };
-    let rebuild = ResilientPlannerParams {
-        rebuilds: 2,
-        rebuild_horizon: Some(2),
+    // windows of one step, so that the tiny instances' plans are not
+    // already optimal for every single robot (a window of 4 covers t_max)
+    let base = ResilientPlannerParams {
+        window: 1,
         ..Default::default()
     };
-    let kicks = ResilientPlannerParams {
-        kicks: 30,
-        ..Default::default()
-    };
-    let (mut better, mut seed, mut checked) = (0, 2000, 0);
-    while checked < 30 {
+    let moves = [
+        ResilientPlannerParams {
+            rebuilds: 2,
+            rebuild_horizon: Some(2),
+            ..base.clone()
+        },
+        ResilientPlannerParams {
+            kicks: 30,
+            ..base.clone()
+        },
+        ResilientPlannerParams {
+            guided_kicks: 30,
+            ..base.clone()
+        },
+        ResilientPlannerParams {
+            reroutes: 2,
+            ..base.clone()
+        },
+    ];
+    let (mut better, mut seed, mut checked) = ([0; 4], 2000, 0);
+    while checked < 40 {
         seed += 1;
         let s = random_instance(seed);
-        let e0 = exact_e(&s, &ResilientPlannerParams::default());
-        for p in [&rebuild, &kicks] {
+        let e0 = exact_e(&s, &base);
+        for (i, p) in moves.iter().enumerate() {
             let e = exact_e(&s, p);
             assert!(
                 e <= e0 + 1e-9 * e0,
-                "seed {seed}: {e} worse than the default's {e0}"
+                "seed {seed}, move {i}: {e} worse than the default's {e0}"
             );
             if e < e0 - 1e-9 * e0 {
-                better += 1;
+                better[i] += 1;
             }
         }
         checked += 1;
     }
+    // rebuilds, kicks, guided kicks, re-routes
     assert!(
-        better > 0,
-        "no rebuild or kick improved any of {checked} instances"
+        better.iter().all(|&b| b > 0),
+        "improved instances per move (of {checked}): {better:?}"
     );
 }
 
@@ -785,5 +802,48 @@ mod issue14 {
             sm.mean_capture_time(&stay)
         );
         assert!(sa.planned <= sa.constructed);
+    }
+}
+
+/// The guided kicks' and re-routes' dynamic programme finds the walk of
+/// largest linearised gain: on random instances where the linearisation
+/// applies, brute force over every walk of the stretch that re-joins the
+/// path agrees with `Others::route` (and the route is a legal walk).
+#[test]
+fn reroute_finds_the_walk_of_largest_linearised_gain() {
+    use rmures::algo::planners::reroute::{self, Others};
+    let (mut seed, mut checked) = (5000, 0);
+    while checked < 40 {
+        seed += 1;
+        let s = random_instance(seed);
+        if !reroute::applies(&s) || s.t_max < 1 {
+            continue;
+        }
+        let mut rng = stream(seed, 78, Purpose::Setup, 0);
+        let (paths, _) = plan(&s, &ResilientPlannerParams::default());
+        let tm = s.t_max as usize;
+        let r = (rng.next_u64() % s.num_robots() as u64) as usize;
+        let a = 1 + (rng.next_u64() % tm as u64) as usize;
+        let b = a + (rng.next_u64() % (tm + 1 - a) as u64) as usize;
+        let others = Others::new(&s, &paths, r).expect("applies");
+        let route = others.route(&s, &paths[r], a, b);
+        assert_eq!(route.len(), b + 1 - a);
+        let mut full = paths[r].clone();
+        full[a..=b].copy_from_slice(&route);
+        assert!(
+            full.windows(2).all(|w| s.graph.is_move(w[0], w[1])),
+            "seed {seed}: {full:?} is not a walk"
+        );
+        let best = all_walks(&s, s.starts[r])
+            .into_iter()
+            .filter(|w| w[..a] == paths[r][..a] && w[b + 1..] == paths[r][b + 1..])
+            .map(|w| others.gain(&s, &paths[r], a, &w[a..=b]))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let got = others.gain(&s, &paths[r], a, &route);
+        assert!(
+            (got - best).abs() <= 1e-12 * best.abs().max(1.0),
+            "seed {seed}, robot {r}, steps {a}..={b}: route {got}, brute force {best}"
+        );
+        checked += 1;
     }
 }

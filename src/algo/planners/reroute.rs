@@ -31,6 +31,23 @@ use super::dense::{Dense, Tables};
 use crate::graph::NodeId;
 use crate::model::{CaptureRule, ExecFailures, Scenario};
 
+/// One step's first-order gains ([`Others::step`]).
+struct Step {
+    gain: Vec<f64>,
+    occupied: Vec<bool>,
+}
+
+/// `Gamma(v, x)` of the target's motion.
+fn motion_prob(s: &Scenario, v: NodeId, x: NodeId) -> f64 {
+    let mut p = 0.0;
+    s.target.motion.for_each_successor(&s.graph, v, |y, q| {
+        if y == x {
+            p += q;
+        }
+    });
+    p
+}
+
 /// The scenario without robot `r` (its start and failure probabilities removed).
 fn without(s: &Scenario, r: usize) -> Option<Scenario> {
     let mut o = s.clone();
@@ -106,54 +123,87 @@ impl Others {
             .all(|p| others.next().map(|(_, q)| q) == Some(p))
     }
 
+    /// `G_t(x)` for every node, and where the others stand at `t` in each
+    /// of their alive sets.
+    fn step(&self, s: &Scenario, t: usize) -> Step {
+        let (n, ns) = (s.num_nodes(), self.ns);
+        let tb = &self.rest;
+        let (m, w) = (tb.forward(t), tb.backward(t));
+        let mut occupied = vec![false; ns * n];
+        for set in 0..ns {
+            for (j, p) in tb.paths.iter().enumerate() {
+                if set >> j & 1 == 1 {
+                    occupied[set * n + p[t]] = true;
+                }
+            }
+        }
+        let gain = (0..n)
+            .map(|v| (0..ns).map(|set| m[set * n + v] * w[set * n + v]).sum())
+            .collect();
+        Step { gain, occupied }
+    }
+
+    /// The linearised gain of robot `r` moving `v -> x` into step `t`,
+    /// where the target moves `v -> x` with probability `p`:
+    /// `alive_t (G_t(x) - C_t(v, x))`.
+    fn edge(&self, s: &Scenario, st: &Step, t: usize, (v, x): (NodeId, NodeId), p: f64) -> f64 {
+        let (n, ns) = (s.num_nodes(), self.ns);
+        let (m_prev, w) = (self.rest.forward(t - 1), self.rest.backward(t));
+        let moved: f64 = (0..ns)
+            .filter(|&set| !st.occupied[set * n + x])
+            .map(|set| m_prev[set * n + v] * p * w[set * n + x])
+            .sum();
+        self.alive[t] * (st.gain[x] - moved)
+    }
+
+    /// The linearised gain of robot `r` taking `walk` at steps `a..=b` of
+    /// `path` (and re-joining it at `b + 1`): what [`Others::route`] maximises.
+    pub fn gain(&self, s: &Scenario, path: &[NodeId], a: usize, walk: &[NodeId]) -> f64 {
+        let tm = s.t_max as usize;
+        let b = a + walk.len() - 1;
+        let at = |t: usize| {
+            if t < a {
+                path[t]
+            } else if t <= b {
+                walk[t - a]
+            } else {
+                path[t]
+            }
+        };
+        (a..=(b + 1).min(tm))
+            .map(|t| {
+                let (v, x) = (at(t - 1), at(t));
+                let st = self.step(s, t);
+                self.edge(s, &st, t, (v, x), motion_prob(s, v, x))
+            })
+            .sum()
+    }
+
     /// Robot `r`'s best walk for steps `a..=b` by the linearised gain, from
     /// its node at `a - 1` on `path` and re-joining `path` at `b + 1` (free
     /// at `t_max`); `1 <= a <= b <= t_max`.
     pub fn route(&self, s: &Scenario, path: &[NodeId], a: usize, b: usize) -> Vec<NodeId> {
         let g = &*s.graph;
-        let (n, ns, tm) = (s.num_nodes(), self.ns, s.t_max as usize);
+        let (n, tm) = (s.num_nodes(), s.t_max as usize);
         let last = (b + 1).min(tm);
         let mut value = vec![f64::NEG_INFINITY; n];
         value[path[a - 1]] = 0.0;
         let mut from: Vec<Vec<u32>> = vec![vec![0; n]; last + 1 - a];
         let mut next = vec![0.0; n];
-        let mut occupied = vec![false; ns * n];
-        let mut succ: Vec<(NodeId, f64)> = Vec::new();
         for t in a..=last {
-            let tb = &self.rest;
-            let (m, m_prev, w) = (tb.forward(t), tb.forward(t - 1), tb.backward(t));
-            occupied.iter_mut().for_each(|x| *x = false);
-            for set in 0..ns {
-                for (j, p) in tb.paths.iter().enumerate() {
-                    if set >> j & 1 == 1 {
-                        occupied[set * n + p[t]] = true;
-                    }
-                }
-            }
-            let gain: Vec<f64> = (0..n)
-                .map(|v| (0..ns).map(|set| m[set * n + v] * w[set * n + v]).sum())
-                .collect();
+            let st = self.step(s, t);
             next.iter_mut().for_each(|x| *x = f64::NEG_INFINITY);
             for v in 0..n {
                 if value[v] == f64::NEG_INFINITY {
                     continue;
                 }
-                succ.clear();
-                s.target
-                    .motion
-                    .for_each_successor(g, v, |y, p| succ.push((y, p)));
                 for &x in g.closed_neighbourhood(v) {
                     let x = x as NodeId;
                     // the re-joining walk must reach path[b + 1] in time
                     if b < tm && g.distance(x, path[b + 1]) as usize > b + 1 - t {
                         continue;
                     }
-                    let p = succ.iter().find(|&&(y, _)| y == x).map_or(0.0, |&(_, p)| p);
-                    let moved: f64 = (0..ns)
-                        .filter(|&set| !occupied[set * n + x])
-                        .map(|set| m_prev[set * n + v] * p * w[set * n + x])
-                        .sum();
-                    let cand = value[v] + self.alive[t] * (gain[x] - moved);
+                    let cand = value[v] + self.edge(s, &st, t, (v, x), motion_prob(s, v, x));
                     // strict: the smallest predecessor wins ties
                     if cand > next[x] {
                         next[x] = cand;
