@@ -63,6 +63,12 @@ pub struct Dense<'a> {
     succ_p: Vec<f64>,
     /// If set, [`Dense::step`] copies its pre-capture vector here.
     pub alpha_out: Option<Vec<f64>>,
+    /// Move the target in alive set 0 too (no robot left). Off, it stays
+    /// where it is: exact for `E[T]`, which does not depend on where a
+    /// target nobody can catch is, and cheaper. The re-route's model of the
+    /// other robots needs it on: there set 0 is where the re-routed robot
+    /// is the only one left.
+    pub unwatched_moves: bool,
 }
 
 /// A difference of two state vectors, with the nodes where it may be non-zero.
@@ -173,6 +179,7 @@ impl<'a> Dense<'a> {
         }
         Dense {
             alpha_out: None,
+            unwatched_moves: false,
             succ_start,
             succ_v,
             succ_p,
@@ -257,7 +264,7 @@ impl<'a> Dense<'a> {
         dst.iter_mut().for_each(|x| *x = 0.0);
         for a in 0..self.ns {
             let (srow, drow) = (&src[a * n..(a + 1) * n], &mut dst[a * n..(a + 1) * n]);
-            if a == 0 && !self.sensors_at_start {
+            if a == 0 && !self.sensors_at_start && !self.unwatched_moves {
                 drow.copy_from_slice(srow);
                 continue;
             }
@@ -476,7 +483,7 @@ impl<'a> Dense<'a> {
         self.zero(w, pos);
         for a in 0..self.ns {
             let (wrow, orow) = (&w[a * n..(a + 1) * n], &mut out[a * n..(a + 1) * n]);
-            if a == 0 && !self.sensors_at_start {
+            if a == 0 && !self.sensors_at_start && !self.unwatched_moves {
                 orow.copy_from_slice(wrow);
                 continue;
             }

@@ -5,7 +5,8 @@
 //! robot whose whole route is in the wrong part of the graph needs a move
 //! that re-plans all of it at once. This module proposes such a route in
 //! one dynamic programme over `(t, node)`:
-//! 1. the team without robot `r` is evaluated exactly (its forward vectors
+//! 1. the team without robot `r` is evaluated exactly, the target moving
+//!    also where none of them is left (its forward vectors
 //!    `M_t(A', v)` and backward covectors `W_t(A', v)` over the others'
 //!    alive sets `A'`);
 //! 2. robot `r` alive at `t` (probability `(1 - rho_pre) (1 - rho_exec)^t`)
@@ -16,7 +17,8 @@
 //!    M_{t-1}(A', v) Gamma(v, w) W_t(A', w)` where no other robot of `A'`
 //!    stands on `w` (so staying does not count a resting target twice);
 //! 4. the walk from `r`'s start maximising `sum_t (G_t - C_t)` is found by
-//!    Viterbi (ties: the smallest node index); for a stretch `a..=b` of the
+//!    Viterbi (ties: the smallest predecessor; at `t_max`, the path's own
+//!    end, else the smallest node); for a stretch `a..=b` of the
 //!    path, the walk from `r`'s node at `a - 1` that re-joins it at `b + 1`.
 //!
 //! The gain is only a proposal: the planner scores the route exactly,
@@ -106,12 +108,19 @@ impl Others {
         let mut rest: Vec<Vec<NodeId>> = paths.to_vec();
         rest.remove(r);
         let mut d = Dense::new(&others);
+        // where the target is when none of the others is left matters here
+        d.unwatched_moves = true;
         Some(Others {
             r,
             ns: d.ns,
             rest: Tables::new(&mut d, rest),
             alive: survival(s, r),
         })
+    }
+
+    /// The robot these tables leave out.
+    pub fn robot(&self) -> usize {
+        self.r
     }
 
     /// True if `paths` puts the other robots where these tables have them.
@@ -214,10 +223,19 @@ impl Others {
             std::mem::swap(&mut value, &mut next);
         }
         // the end node at `last` (the re-joining node, or the best, smallest on ties)
+        // (step t_max is worth nothing, so on ties keep the path's own end
+        // rather than propose a change there alone)
         let end = if b < tm {
             path[b + 1]
         } else {
-            (0..n).fold(0, |e, v| if value[v] > value[e] { v } else { e })
+            let keep = path[tm];
+            (0..n).fold(keep, |e, v| {
+                if value[v] > value[e] || value[v] == value[e] && v < e && e != keep {
+                    v
+                } else {
+                    e
+                }
+            })
         };
         let mut walk = vec![end; last + 1 - a];
         for t in (a + 1..=last).rev() {

@@ -422,16 +422,16 @@ fn reroute_rounds(
     p: &ResilientPlannerParams,
     stats: &mut PlanStats,
 ) {
+    let tm = d.s.t_max as usize;
+    if tm == 0 || !reroute::applies(d.s) {
+        return;
+    }
     for _ in 0..p.reroutes {
         let mut better = false;
         for r in 0..d.nr {
             let Some(others) = reroute::Others::new(d.s, &tables.paths, r) else {
                 return;
             };
-            let tm = d.s.t_max as usize;
-            if tm == 0 {
-                return;
-            }
             let mut route = tables.paths[r].clone();
             route[1..].copy_from_slice(&others.route(d.s, &tables.paths[r], 1, tm));
             if route == tables.paths[r] {
@@ -727,7 +727,9 @@ fn iterated_local_search(
         0
     };
     let total = p.kicks + guided_total;
-    let mut cache: Vec<Option<reroute::Others>> = (0..d.nr).map(|_| None).collect();
+    // the other robots' tables of the last guided kick's robot (one set of
+    // tables at most: half the size of the plan's own)
+    let mut cache: Option<reroute::Others> = None;
     for i in 0..total {
         // Bresenham: the guided kicks spread evenly among the random ones
         let guided = (i + 1) * guided_total / total > i * guided_total / total;
@@ -736,10 +738,13 @@ fn iterated_local_search(
             let len = 6 + next_guided(25);
             let a = 1 + next_guided(tm);
             let b = (a + len - 1).min(tm);
-            if !cache[r].as_ref().is_some_and(|o| o.matches(&tb.paths)) {
-                cache[r] = reroute::Others::new(s, &tb.paths, r);
+            if !cache
+                .as_ref()
+                .is_some_and(|o| o.robot() == r && o.matches(&tb.paths))
+            {
+                cache = reroute::Others::new(s, &tb.paths, r);
             }
-            let Some(others) = cache[r].as_ref() else {
+            let Some(others) = cache.as_ref() else {
                 continue;
             };
             (r, a, b, others.route(s, &tb.paths[r], a, b))
