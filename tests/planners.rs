@@ -847,3 +847,34 @@ fn reroute_finds_the_walk_of_largest_linearised_gain() {
         checked += 1;
     }
 }
+
+/// For one robot, `t_max = 2` and a moving target, the linearised gain of
+/// the robot's node at `t = 1` is exactly what it saves: the target's mass
+/// there after one move, minus what the robot caught on its start node at
+/// `t = 0`. So the gain's differences between the first moves are the exact
+/// differences of `E[T]`. This fails if the model of "no other robot" left
+/// the target where it started.
+#[test]
+fn reroute_gain_is_exact_for_one_robot_and_one_step() {
+    use rmures::algo::planners::reroute::Others;
+    for seed in 6000..6040 {
+        let mut s = random_instance(seed);
+        s.starts.truncate(1);
+        s.failure = FailureModel::none(1);
+        s.capture = CaptureRule::Node;
+        s.t_max = 2;
+        s.target = TargetModel::new(s.target.start.clone(), Motion::RandomWalk, 1);
+        let q = s.starts[0];
+        let others = Others::new(&s, &[vec![q; 3]], 0).expect("applies");
+        let exact_e = |x: NodeId| dense::mean_capture_time(&s, &[vec![q, x, x]]);
+        let gain = |x: NodeId| others.gain(&s, &[q, x, x], 1, &[x, x]);
+        for &x in s.graph.closed_neighbourhood(q) {
+            let x = x as NodeId;
+            let (saved, want) = (gain(x) - gain(q), exact_e(q) - exact_e(x));
+            assert!(
+                (saved - want).abs() < 1e-12,
+                "seed {seed}, first move to {x}: gain {saved}, exact {want}"
+            );
+        }
+    }
+}
