@@ -221,6 +221,12 @@ fn optimal_paths_equals_brute_force() {
 #[test]
 fn resilient_planner_gap_to_optimum() {
     let mut gaps = Vec::new();
+    let mut thorough_gaps = Vec::new();
+    let thorough = ResilientPlannerParams {
+        kicks: 200,
+        guided_kicks: 600,
+        ..Default::default()
+    };
     let mut seed = 1000;
     while gaps.len() < 100 {
         seed += 1;
@@ -239,7 +245,24 @@ fn resilient_planner_gap_to_optimum() {
             .mean_capture_time;
         assert!(e >= e_opt - 1e-9, "seed {seed}: planner below the optimum?");
         gaps.push(((e - e_opt) / e_opt, seed));
+        // the thorough search (docs/planners.md) starts from this plan
+        let (pl, _) = plan(&s, &thorough);
+        let e_th = exact::evaluate(&s, &pl, &ExactLimits::default())
+            .unwrap()
+            .mean_capture_time;
+        assert!(
+            e_opt - 1e-9 <= e_th && e_th <= e + 1e-9 * e,
+            "seed {seed}: thorough {e_th}, default {e}, optimum {e_opt}"
+        );
+        thorough_gaps.push((e_th - e_opt) / e_opt);
     }
+    let thorough_mean = thorough_gaps.iter().sum::<f64>() / thorough_gaps.len() as f64;
+    println!(
+        "thorough search ({{kicks: 200, guided_kicks: 600}}): mean gap {:.4}%, worst {:.4}%, optimal in {}",
+        100.0 * thorough_mean,
+        100.0 * thorough_gaps.iter().cloned().fold(0.0, f64::max),
+        thorough_gaps.iter().filter(|&&g| g < 1e-9).count()
+    );
     let mean = gaps.iter().map(|g| g.0).sum::<f64>() / gaps.len() as f64;
     let worst = gaps
         .iter()
