@@ -8,7 +8,7 @@
 # Carlo runs). About 15-90 CPU s per resilient_planner cell; adaptive_planner
 # re-plans every alive set with the same search (up to 30 re-plans at N = 5).
 # Run:
-#   cargo run --release -- run experiments/table2_planners_thorough.yaml --out docs/results/planners/table2_planners_thorough
+#   cargo run --release -- run experiments/table2_planners_thorough.yaml --out docs/results/planners/thorough/table2_planners
 name: table2_planners_thorough
 seed: 1
 graph: museum

@@ -2,7 +2,7 @@
 # (200 random and 600 guided kicks after the default search): better
 # stand-ins for OPT_k, the best failure-free fixed plan of k robots, and so
 # a lower (better) estimate of Table II's alive-set floor. Run:
-#   cargo run --release -- run experiments/team_size_no_failures_thorough.yaml --out docs/results/planners/team_size_no_failures_thorough
+#   cargo run --release -- run experiments/team_size_no_failures_thorough.yaml --out docs/results/planners/thorough/team_size_no_failures
 name: team_size_no_failures_thorough
 seed: 1
 graph: museum
