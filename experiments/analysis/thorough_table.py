@@ -1,0 +1,114 @@
+#!/usr/bin/env python3
+"""Table II: the planners' default search against the thorough one (issue 14).
+
+Reads four run directories: the default and the thorough Table II runs (each
+holding `resilient_planner` and `adaptive_planner` cells, or several
+directories joined with a comma) and the default and thorough failure-free
+team-size runs (experiments/team_size_no_failures*.yaml). Prints a markdown
+table, a row per Table II cell: the exact RS of both planners under both
+searches, the alive-set floor estimated from each team-size run
+(`rho^N + sum_k C(N, k) (1 - rho)^k rho^(N - k) OPT_k`, with the best plan
+found for `k` robots standing in for `OPT_k`; `rmures compare` prints the
+paper's columns beside them). Then one line per planner: how
+many cells the thorough search improved and by how much on average, and
+whether `adaptive_planner` is ever worse than `resilient_planner`. Usage:
+
+    experiments/analysis/thorough_table.py DEFAULT_T2[,DIR..] THOROUGH_T2 DEFAULT_TEAM THOROUGH_TEAM
+
+e.g. (docs/results.md, "The thorough search"):
+
+    P=docs/results/planners
+    experiments/analysis/thorough_table.py \\
+        $P/table2_planners_resilient_planner,$P/table2_planners_adaptive_planner \\
+        $P/thorough/table2_planners $P/team_size_no_failures $P/thorough/team_size_no_failures
+"""
+import csv
+import sys
+from math import comb
+from pathlib import Path
+
+PLANNERS = ("resilient_planner", "adaptive_planner")
+
+
+def rows(dirs: str):
+    for d in dirs.split(","):
+        path = Path(d) / "results.csv"
+        if not path.exists():
+            sys.exit(f"{path}: no results.csv (is {d} a finished run directory?)")
+        with open(path, newline="") as f:
+            yield from csv.DictReader(f)
+
+
+def exact(row) -> float:
+    value = row.get("exact_resiliency_score") or ""
+    if not value:
+        sys.exit(f"cell {row.get('graph')} N={row.get('robots')}: no exact RS")
+    return float(value)
+
+
+def table2(dirs: str):
+    out = {}
+    for row in rows(dirs):
+        if row["algorithm"] in PLANNERS:
+            key = (row["graph"].lower(), int(row["robots"]), float(row["rho_pre"]))
+            out[(key, row["algorithm"])] = exact(row)
+    return out
+
+
+def team(dirs: str):
+    return {(r["graph"].lower(), int(r["robots"])): exact(r) for r in rows(dirs)}
+
+
+def floor(opt, graph, n, rho):
+    try:
+        return rho**n + sum(
+            comb(n, k) * (1 - rho) ** k * rho ** (n - k) * opt[(graph, k)] for k in range(1, n + 1)
+        )
+    except KeyError:
+        return None
+
+
+def main(argv):
+    if len(argv) != 4:
+        sys.exit(__doc__)
+    default, thorough = table2(argv[0]), table2(argv[1])
+    team_default, team_thorough = team(argv[2]), team(argv[3])
+    cells = sorted({key for key, _ in thorough})
+    head = ["graph", "N", "rho"]
+    head += [f"{p} {s}" for p in PLANNERS for s in ("default", "thorough")]
+    head += ["floor (default team sizes)", "floor (thorough team sizes)"]
+    print("| " + " | ".join(head) + " |")
+    print("|" + "---|" * len(head))
+    fmt = lambda x: "-" if x is None else f"{x:.4f}"
+    gains = {p: [] for p in PLANNERS}
+    adaptive_worse = []
+    for key in cells:
+        graph, n, rho = key
+        line = [graph.upper(), str(n), f"{rho:g}"]
+        for p in PLANNERS:
+            d, t = default.get((key, p)), thorough.get((key, p))
+            line += [fmt(d), fmt(t)]
+            if d is not None and t is not None:
+                gains[p].append((d - t) / d)
+        r, a = thorough.get((key, PLANNERS[0])), thorough.get((key, PLANNERS[1]))
+        if r is not None and a is not None and a > r + 1e-12:
+            adaptive_worse.append(key)
+        line += [fmt(floor(team_default, graph, n, rho)), fmt(floor(team_thorough, graph, n, rho))]
+        print("| " + " | ".join(line) + " |")
+    print()
+    for p, g in gains.items():
+        if g:
+            better = sum(x > 1e-12 for x in g)
+            print(
+                f"- {p}: the thorough search is better in {better} of {len(g)} cells, "
+                f"by {100 * sum(g) / len(g):.1f} % on average (at most {100 * max(g):.1f} %)."
+            )
+    print(
+        "- adaptive_planner (thorough) is worse than resilient_planner (thorough) in "
+        + (", ".join(f"{g} N={n} rho={r:g}" for g, n, r in adaptive_worse) if adaptive_worse else "no cell")
+        + "."
+    )
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
