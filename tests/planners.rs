@@ -901,3 +901,84 @@ fn reroute_gain_is_exact_for_one_robot_and_one_step() {
         }
     }
 }
+
+/// The window search's sparse scoring (`y_sparse`, `delta_capture`, `sum`,
+/// `dot`) gives the exact change of `E[T]` for a re-routed stretch, and
+/// restricting it to the alive sets the robot's change can reach
+/// (`Dense::delta_sets`) changes no bit of the score.
+#[test]
+fn sparse_window_scores_are_exact_and_the_alive_set_restriction_changes_no_bit() {
+    use rmures::algo::planners::dense::{Dense, SparseDelta, Tables};
+    let (mut seed, mut checked, mut restricted) = (7000, 0, 0);
+    while checked < 150 {
+        seed += 1;
+        let s = random_instance(seed);
+        let mut d = Dense::new(&s);
+        if !d.local() || dense::dense_exact_reason(&s).is_some() {
+            continue;
+        }
+        let mut rng = stream(seed, 79, Purpose::Setup, 0);
+        let tm = s.t_max as usize;
+        let mut pick = |m: usize| (rng.next_u64() % m as u64) as usize;
+        let walk_from = |from: NodeId, len: usize, pick: &mut dyn FnMut(usize) -> usize| {
+            let mut w = vec![from];
+            for _ in 0..len {
+                let nb = s.graph.closed_neighbourhood(*w.last().unwrap());
+                w.push(nb[pick(nb.len())] as NodeId);
+            }
+            w
+        };
+        let paths: Vec<Vec<NodeId>> = s
+            .starts
+            .iter()
+            .map(|&q| walk_from(q, tm, &mut pick))
+            .collect();
+        let tb = Tables::new(&mut d, paths.clone());
+        let r = pick(s.num_robots());
+        let a = 1 + pick(tm);
+        let b = a + pick(tm + 1 - a);
+        let new = walk_from(paths[r][a - 1], b + 1 - a, &mut pick)[1..].to_vec();
+        let mut changed = paths.clone();
+        changed[r][a..=b].copy_from_slice(&new);
+        let want = Tables::new(&mut d, changed).mean_capture_time() - tb.mean_capture_time();
+        let (n, ns) = (d.n, d.ns);
+        let score = |sets: &[usize]| -> f64 {
+            let mut delta = SparseDelta::new(n, ns);
+            let (mut y, mut next) = (SparseDelta::new(n, ns), SparseDelta::new(n, ns));
+            let mut acc = 0.0;
+            for t in a..=b {
+                d.y_sparse(t as u32, sets, &mut delta, &mut y);
+                let mut pos: Vec<NodeId> = paths.iter().map(|p| p[t]).collect();
+                pos[r] = new[t - a];
+                let old = paths[r][t];
+                d.delta_capture(&y, r, pos[r], old, &pos, tb.alpha(t), sets, &mut next);
+                if t == b {
+                    return acc + next.dot(tb.backward(t), n, sets);
+                }
+                if t < tm {
+                    acc += next.sum(n, sets);
+                }
+                std::mem::swap(&mut delta, &mut next);
+            }
+            unreachable!()
+        };
+        let every: Vec<usize> = (0..ns).collect();
+        let sets = d.delta_sets(r);
+        let (all, only) = (score(&every), score(&sets));
+        assert_eq!(
+            all.to_bits(),
+            only.to_bits(),
+            "seed {seed}: {all} vs {only}"
+        );
+        assert!(
+            (all - want).abs() < 1e-9 * want.abs().max(1.0),
+            "seed {seed}: sparse score {all}, exact change {want}"
+        );
+        restricted += usize::from(sets.len() < ns);
+        checked += 1;
+    }
+    assert!(
+        restricted > 10,
+        "the restriction applied to only {restricted} instances"
+    );
+}
