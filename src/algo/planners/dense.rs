@@ -92,18 +92,15 @@ impl SparseDelta {
     }
     /// Back to zero (entries outside `sets` are zero already).
     pub fn clear(&mut self, n: usize, sets: &[usize]) {
-        for &u in &self.supp {
-            for &a in sets {
-                self.data[a * n + u] = 0.0;
-            }
-            self.mark[u] = false;
-        }
-        self.supp.clear();
+        self.zero_support(n, sets.iter().copied());
     }
     /// Back to zero in every alive set (after a search over other sets).
     pub fn clear_all(&mut self, n: usize, ns: usize) {
+        self.zero_support(n, 0..ns);
+    }
+    fn zero_support(&mut self, n: usize, sets: impl Iterator<Item = usize> + Clone) {
         for &u in &self.supp {
-            for a in 0..ns {
+            for a in sets.clone() {
                 self.data[a * n + u] = 0.0;
             }
             self.mark[u] = false;

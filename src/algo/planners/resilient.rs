@@ -373,35 +373,18 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
     // ruin and recreate: re-build one robot's path against the others,
     // descend from its windows (others' as changes reach them), keep if better
     let rebuild_h = p.rebuild_horizon.unwrap_or(p.construct_horizon).max(1);
-    for _ in 0..p.rebuilds {
-        let mut better = false;
-        for r in 0..d.nr {
-            let mut cand = tables.paths.clone();
-            construct_robot(&mut d, &mut cand, r, rebuild_h);
-            let mut t2 = Tables::new(&mut d, cand);
-            let start = Start {
-                robot: Some(r),
-                ..Start::ALL
-            };
-            local_search_in(
-                &mut d,
-                &mut t2,
-                p.window.max(1),
-                p.max_sweeps,
-                &mut stats,
-                start,
-            );
-            let cur = tables.mean_capture_time();
-            if t2.mean_capture_time() < cur - 1e-10 * cur.max(1.0) {
-                tables = t2;
-                stats.rebuilds_kept += 1;
-                better = true;
-            }
-        }
-        if !better {
-            break;
-        }
-    }
+    stats.rebuilds_kept += whole_path_rounds(
+        &mut d,
+        &mut tables,
+        p,
+        p.rebuilds,
+        &mut stats,
+        |d, paths, r| {
+            let mut cand = paths.to_vec();
+            construct_robot(d, &mut cand, r, rebuild_h);
+            Some(cand)
+        },
+    );
     stats.planned = tables.mean_capture_time();
     let mut paths = tables.paths;
     if approx {
@@ -426,19 +409,35 @@ fn reroute_rounds(
     if tm == 0 || !reroute::applies(d.s) {
         return;
     }
-    for _ in 0..p.reroutes {
+    stats.reroutes_kept += whole_path_rounds(d, tables, p, p.reroutes, stats, |d, paths, r| {
+        let others = reroute::Others::new(d.s, paths, r)?;
+        let mut cand = paths.to_vec();
+        cand[r][1..].copy_from_slice(&others.route(d.s, &paths[r], 1, tm));
+        (cand[r] != paths[r]).then_some(cand)
+    });
+}
+
+/// Up to `rounds` rounds over the robots: `propose` gives a new plan that
+/// changes robot `r`'s whole path (`None`: nothing to try), which is
+/// descended from (that robot's windows first, the others' as its changes
+/// reach them) and kept on a strict exact gain. Stops after a round that
+/// keeps none; returns how many were kept. Rebuilds and re-routes are this
+/// loop with their own proposals.
+fn whole_path_rounds(
+    d: &mut Dense,
+    tables: &mut Tables,
+    p: &ResilientPlannerParams,
+    rounds: usize,
+    stats: &mut PlanStats,
+    mut propose: impl FnMut(&mut Dense, &[Vec<NodeId>], usize) -> Option<Vec<Vec<NodeId>>>,
+) -> usize {
+    let mut kept = 0;
+    for _ in 0..rounds {
         let mut better = false;
         for r in 0..d.nr {
-            let Some(others) = reroute::Others::new(d.s, &tables.paths, r) else {
-                return;
-            };
-            let mut route = tables.paths[r].clone();
-            route[1..].copy_from_slice(&others.route(d.s, &tables.paths[r], 1, tm));
-            if route == tables.paths[r] {
+            let Some(cand) = propose(d, &tables.paths, r) else {
                 continue;
-            }
-            let mut cand = tables.paths.clone();
-            cand[r] = route;
+            };
             let mut t2 = Tables::new(d, cand);
             let start = Start {
                 robot: Some(r),
@@ -448,7 +447,7 @@ fn reroute_rounds(
             let cur = tables.mean_capture_time();
             if t2.mean_capture_time() < cur - 1e-10 * cur.max(1.0) {
                 *tables = t2;
-                stats.reroutes_kept += 1;
+                kept += 1;
                 better = true;
             }
         }
@@ -456,6 +455,7 @@ fn reroute_rounds(
             break;
         }
     }
+    kept
 }
 
 /// Robots `r1` and `r2` exchange their nodes at every step after `t`.
@@ -690,6 +690,30 @@ struct Window<'b> {
     candidates: u64,
 }
 
+/// A random walk for steps `a..=b` of `path` from its node at `a - 1` that
+/// can still re-join it at `b + 1` (free at `t_max`); `next(m)` draws from `0..m`.
+fn random_stretch(
+    g: &Graph,
+    path: &[NodeId],
+    (a, b): (usize, usize),
+    next: &mut impl FnMut(usize) -> usize,
+) -> Vec<NodeId> {
+    let rejoin = path.get(b + 1).copied();
+    let mut walk = Vec::with_capacity(b + 1 - a);
+    let mut from = path[a - 1];
+    for t in a..=b {
+        let moves: Vec<NodeId> = g
+            .closed_neighbourhood(from)
+            .iter()
+            .map(|&x| x as NodeId)
+            .filter(|&x| rejoin.is_none_or(|y| g.distance(x, y) as usize <= b + 1 - t))
+            .collect();
+        from = moves[next(moves.len())];
+        walk.push(from);
+    }
+    walk
+}
+
 /// Iterated local search: `p.kicks` random and `p.guided_kicks` guided
 /// kicks, interleaved evenly. A random kick re-routes one robot's stretch of
 /// 3-12 steps by a random walk that re-joins its path; a guided one
@@ -753,20 +777,7 @@ fn iterated_local_search(
             let len = 3 + next(10);
             let a = 1 + next(tm);
             let b = (a + len - 1).min(tm);
-            let rejoin = (b < tm).then(|| tb.paths[r][b + 1]);
-            let mut walk = Vec::with_capacity(b + 1 - a);
-            let mut from = tb.paths[r][a - 1];
-            for t in a..=b {
-                let moves: Vec<NodeId> = g
-                    .closed_neighbourhood(from)
-                    .iter()
-                    .map(|&x| x as NodeId)
-                    .filter(|&x| rejoin.is_none_or(|y| g.distance(x, y) as usize <= b + 1 - t))
-                    .collect();
-                from = moves[next(moves.len())];
-                walk.push(from);
-            }
-            (r, a, b, walk)
+            (r, a, b, random_stretch(g, &tb.paths[r], (a, b), &mut next))
         };
         if walk[..] == tb.paths[r][a..=b] {
             continue;
