@@ -908,7 +908,8 @@ fn reroute_gain_is_exact_for_one_robot_and_one_step() {
 /// (`Dense::delta_sets`) changes no bit of the score.
 #[test]
 fn sparse_window_scores_are_exact_and_the_alive_set_restriction_changes_no_bit() {
-    use rmures::algo::planners::dense::{Dense, SparseDelta, Tables};
+    use rmures::algo::planners::dense::{Dense, SparseDelta};
+    use rmures::algo::planners::tables::Tables;
     let (mut seed, mut checked, mut restricted) = (7000, 0, 0);
     while checked < 150 {
         seed += 1;
@@ -981,4 +982,156 @@ fn sparse_window_scores_are_exact_and_the_alive_set_restriction_changes_no_bit()
         restricted > 10,
         "the restriction applied to only {restricted} instances"
     );
+}
+
+/// Every entry of `tb` (brought up to date first), as bits.
+fn table_bits(d: &mut dense::Dense, tb: &mut rmures::algo::planners::tables::Tables) -> Vec<u64> {
+    let tm = d.s.t_max as usize;
+    tb.settle(d);
+    tb.ready(d, tm, 0);
+    let mut bits = vec![tb.mean_capture_time().to_bits()];
+    for t in 0..=tm {
+        bits.extend(tb.forward(t).iter().map(|x| x.to_bits()));
+        bits.extend(tb.backward(t).iter().map(|x| x.to_bits()));
+        bits.push(tb.prefix(t).to_bits());
+        if d.local() && t > 0 {
+            bits.extend(tb.alpha(t).iter().map(|x| x.to_bits()));
+        }
+    }
+    bits
+}
+
+#[test]
+fn lazy_tables_equal_eager_ones_and_a_rollback_restores_every_bit() {
+    use rmures::algo::planners::dense::Dense;
+    use rmures::algo::planners::tables::Tables;
+    let (mut seed, mut checked, mut rolled_back, mut non_local) = (9000, 0, 0, 0);
+    while checked < 120 {
+        seed += 1;
+        let mut s = random_instance(seed);
+        if dense::dense_exact_reason(&s).is_some() {
+            continue;
+        }
+        // longer horizons than the exact evaluator's tests can afford, so
+        // that stale rows lie between fresh ones
+        s.t_max = 6 + (seed % 7) as u32;
+        if let ExecFailures::Schedule(at) = &mut s.failure.in_execution {
+            at.iter_mut().for_each(|t| *t += (seed % 3) as u32);
+        }
+        let mut d = Dense::new(&s);
+        let tm = s.t_max as usize;
+        let mut rng = stream(seed, 81, Purpose::Setup, 0);
+        let mut pick = |m: usize| (rng.next_u64() % m as u64) as usize;
+        let walk = |from: NodeId, len: usize, pick: &mut dyn FnMut(usize) -> usize| {
+            let mut w = vec![from];
+            for _ in 0..len {
+                let nb = s.graph.closed_neighbourhood(*w.last().unwrap());
+                w.push(nb[pick(nb.len())] as NodeId);
+            }
+            w
+        };
+        let paths: Vec<Vec<NodeId>> = s.starts.iter().map(|&q| walk(q, tm, &mut pick)).collect();
+        let mut tb = Tables::new(&mut d, paths);
+        // a random history of changes and partial reads, a journal opened
+        // somewhere in it
+        let (steps, open_at) = (2 + pick(6), pick(4));
+        let mut before: Option<(Vec<Vec<NodeId>>, Vec<u64>)> = None;
+        for k in 0..steps {
+            if k == open_at {
+                let snapshot = {
+                    let mut fresh = Tables::new(&mut d, tb.paths.clone());
+                    table_bits(&mut d, &mut fresh)
+                };
+                before = Some((tb.paths.clone(), snapshot));
+                tb.begin();
+            }
+            let r = pick(s.num_robots());
+            let a = 1 + pick(tm);
+            let b = a + pick((tm + 1 - a).min(5));
+            let w = walk(tb.paths[r][a - 1], b + 1 - a, &mut pick);
+            tb.apply(r, a, &w[1..]);
+            match pick(3) {
+                0 => tb.settle(&mut d),
+                1 => {
+                    let (f, back) = (pick(tm + 1), pick(tm + 1));
+                    tb.ready(&mut d, f, back);
+                }
+                _ => {}
+            }
+        }
+        if let Some((paths, snapshot)) = before.filter(|_| pick(2) == 0) {
+            tb.rollback();
+            assert_eq!(tb.paths, paths, "seed {seed}: paths after the rollback");
+            assert!(
+                table_bits(&mut d, &mut tb) == snapshot,
+                "seed {seed}: tables after the rollback"
+            );
+            rolled_back += 1;
+        } else {
+            tb.commit();
+        }
+        let mut fresh = Tables::new(&mut d, tb.paths.clone());
+        assert!(
+            table_bits(&mut d, &mut tb) == table_bits(&mut d, &mut fresh),
+            "seed {seed}: lazy tables differ from eager ones"
+        );
+        non_local += usize::from(!d.local());
+        checked += 1;
+    }
+    assert!(rolled_back > 20, "only {rolled_back} rollbacks checked");
+    assert!(
+        non_local > 20,
+        "only {non_local} non-local scenarios checked"
+    );
+}
+
+#[test]
+fn a_step_restricted_to_one_robots_alive_sets_gives_their_rows_bit_for_bit() {
+    use rmures::algo::planners::dense::Dense;
+    let (mut seed, mut checked) = (9500, 0);
+    while checked < 100 {
+        seed += 1;
+        let s = random_instance(seed);
+        if dense::dense_exact_reason(&s).is_some() {
+            continue;
+        }
+        let mut d = Dense::new(&s);
+        let (n, ns) = (d.n, d.ns);
+        let mut rng = stream(seed, 83, Purpose::Setup, 0);
+        let mut pick = |m: usize| (rng.next_u64() % m as u64) as usize;
+        for r in 0..s.num_robots() {
+            if d.delta_sets(r).len() == ns {
+                continue;
+            }
+            let mut src: Vec<f64> = vec![0.0; n * ns];
+            d.initial(&mut src);
+            let prev: Vec<NodeId> = s.starts.clone();
+            let pos: Vec<NodeId> = prev
+                .iter()
+                .map(|&v| {
+                    let nb = s.graph.closed_neighbourhood(v);
+                    nb[pick(nb.len())] as NodeId
+                })
+                .collect();
+            let t = 1 + pick(s.t_max as usize) as u32;
+            let (mut full, mut only) = (vec![0.0; n * ns], vec![1.0; n * ns]);
+            d.step(t, &prev, &pos, &mut src.clone(), &mut full);
+            d.step_in(t, &prev, &pos, &mut src, &mut only, Some(r));
+            for a in 0..ns {
+                for v in 0..n {
+                    let want = if a >> r & 1 == 1 {
+                        full[a * n + v]
+                    } else {
+                        0.0
+                    };
+                    assert_eq!(
+                        only[a * n + v].to_bits(),
+                        want.to_bits(),
+                        "seed {seed}, robot {r}, set {a}, node {v}"
+                    );
+                }
+            }
+            checked += 1;
+        }
+    }
 }

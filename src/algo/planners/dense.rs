@@ -116,13 +116,32 @@ impl SparseDelta {
     }
     /// A copy of `o`.
     pub fn copy_from(&mut self, o: &SparseDelta, n: usize, sets: &[usize]) {
-        self.clear(n, sets);
-        for &u in &o.supp {
-            self.touch(u);
-            for &a in sets {
-                self.data[a * n + u] = o.data[a * n + u];
+        // clear only what `o` does not overwrite (the window search copies
+        // the same `o` again and again into a `self` that differs from it
+        // at a node or two); the support ends in `o`'s order, as after a
+        // clear and a copy, so every later sum adds in the same order
+        for &u in &self.supp {
+            self.mark[u] = false;
+            if !o.mark[u] {
+                for &a in sets {
+                    self.data[a * n + u] = 0.0;
+                }
             }
         }
+        self.supp.clear();
+        for &a in sets {
+            let (dst, src) = (
+                &mut self.data[a * n..(a + 1) * n],
+                &o.data[a * n..(a + 1) * n],
+            );
+            for &u in &o.supp {
+                dst[u] = src[u];
+            }
+        }
+        for &u in &o.supp {
+            self.mark[u] = true;
+        }
+        self.supp.extend_from_slice(&o.supp);
     }
     /// Sum of every entry.
     pub fn sum(&self, n: usize, sets: &[usize]) -> f64 {
@@ -246,6 +265,22 @@ impl<'a> Dense<'a> {
         src: &mut [f64],
         dst: &mut [f64],
     ) {
+        self.step_in(t, prev, pos, src, dst, None);
+    }
+
+    /// [`Dense::step`], with `only: Some(r)` moving the target only in the
+    /// alive sets that contain robot `r` (the others' rows of `dst` are
+    /// left zero): exact for those sets when mass cannot leave them
+    /// ([`Dense::delta_sets`]), at a fraction of the cost.
+    pub fn step_in(
+        &mut self,
+        t: u32,
+        prev: &[NodeId],
+        pos: &[NodeId],
+        src: &mut [f64],
+        dst: &mut [f64],
+        only: Option<usize>,
+    ) {
         let n = self.n;
         // failures (in place on src, which the caller gives as scratch)
         for r in 0..self.nr {
@@ -260,6 +295,9 @@ impl<'a> Dense<'a> {
         }
         dst.iter_mut().for_each(|x| *x = 0.0);
         for a in 0..self.ns {
+            if only.is_some_and(|r| a >> r & 1 == 0) {
+                continue;
+            }
             let (srow, drow) = (&src[a * n..(a + 1) * n], &mut dst[a * n..(a + 1) * n]);
             if a == 0 && !self.sensors_at_start && !self.unwatched_moves {
                 drow.copy_from_slice(srow);
@@ -594,133 +632,10 @@ fn schedule_back(w: &[f64], out: &mut [f64], n: usize, ns: usize) {
     }
 }
 
-/// Forward vectors, backward covectors and prefix sums of one joint plan.
-#[derive(Clone)]
-pub struct Tables {
-    /// `paths[r][t]`, `t = 0..=t_max`.
-    pub paths: Vec<Vec<NodeId>>,
-    /// `M_t` flattened, `t = 0..=t_max`.
-    fwd: Vec<Vec<f64>>,
-    /// `W_t`, `t = 0..=t_max` (`W_{t_max} = 0`).
-    back: Vec<Vec<f64>>,
-    /// `prefix[t] = sum_{s <= t, s < t_max} |M_s|`.
-    prefix: Vec<f64>,
-    /// Pre-capture vectors `Y M_{t-1}` (kept for local scenarios).
-    alpha: Vec<Vec<f64>>,
-    buf: Vec<f64>,
-    buf2: Vec<f64>,
-}
-
-fn at_t(paths: &[Vec<NodeId>], t: usize, out: &mut Vec<NodeId>) {
+/// The team's nodes at step `t`.
+pub(super) fn at_t(paths: &[Vec<NodeId>], t: usize, out: &mut Vec<NodeId>) {
     out.clear();
     out.extend(paths.iter().map(|p| p[t]));
-}
-
-impl Tables {
-    /// Builds every table for `paths` (padded to `t_max + 1`).
-    pub fn new(d: &mut Dense, paths: Vec<Vec<NodeId>>) -> Self {
-        let tm = d.s.t_max as usize;
-        let len = d.len();
-        let mut t = Tables {
-            paths,
-            fwd: vec![vec![0.0; len]; tm + 1],
-            back: vec![vec![0.0; len]; tm + 1],
-            prefix: vec![0.0; tm + 1],
-            alpha: if d.local() {
-                vec![vec![0.0; len]; tm + 1]
-            } else {
-                Vec::new()
-            },
-            buf: vec![0.0; len],
-            buf2: vec![0.0; len],
-        };
-        d.initial(&mut t.fwd[0]);
-        t.forward_from(d, 1);
-        t.backward_to(d, tm);
-        t
-    }
-
-    /// `E[T]` of the current plan.
-    pub fn mean_capture_time(&self) -> f64 {
-        self.prefix[self.prefix.len() - 1]
-    }
-
-    /// Recomputes `M_t` for `t >= from`.
-    pub fn forward_from(&mut self, d: &mut Dense, from: usize) {
-        let tm = d.s.t_max as usize;
-        let (mut prev, mut pos) = (Vec::new(), Vec::new());
-        for t in from..=tm {
-            at_t(&self.paths, t - 1, &mut prev);
-            at_t(&self.paths, t, &mut pos);
-            self.buf.copy_from_slice(&self.fwd[t - 1]);
-            let (lo, hi) = self.fwd.split_at_mut(t);
-            let _ = lo;
-            if !self.alpha.is_empty() {
-                d.alpha_out = Some(std::mem::take(&mut self.alpha[t]));
-            }
-            d.step(t as u32, &prev, &pos, &mut self.buf, &mut hi[0]);
-            if let Some(a) = d.alpha_out.take() {
-                self.alpha[t] = a;
-            }
-        }
-        for t in 0..=tm {
-            let here = if t < tm {
-                self.fwd[t].iter().sum::<f64>()
-            } else {
-                0.0
-            };
-            self.prefix[t] = if t == 0 {
-                here
-            } else {
-                self.prefix[t - 1] + here
-            };
-        }
-    }
-
-    /// Recomputes `W_t` for `t < upto` (`W_upto` must be right).
-    pub fn backward_to(&mut self, d: &mut Dense, upto: usize) {
-        let tm = d.s.t_max as usize;
-        if upto == tm {
-            self.back[tm].iter_mut().for_each(|x| *x = 0.0);
-        }
-        let (mut prev, mut pos) = (Vec::new(), Vec::new());
-        for t in (0..upto).rev() {
-            at_t(&self.paths, t, &mut prev);
-            at_t(&self.paths, t + 1, &mut pos);
-            self.buf.copy_from_slice(&self.back[t + 1]);
-            d.step_back((t + 1) as u32, &prev, &pos, &mut self.buf, &mut self.buf2);
-            for x in self.buf2.iter_mut() {
-                *x += 1.0;
-            }
-            self.back[t].copy_from_slice(&self.buf2);
-        }
-    }
-
-    /// Sets robot `r`'s nodes at steps `a..=b` and updates the tables.
-    pub fn apply(&mut self, d: &mut Dense, r: usize, a: usize, nodes: &[NodeId]) {
-        let b = a + nodes.len() - 1;
-        self.paths[r][a..=b].copy_from_slice(nodes);
-        self.forward_from(d, a);
-        let tm = d.s.t_max as usize;
-        self.backward_to(d, (b + 1).min(tm));
-    }
-
-    /// `M_{t}` (read only).
-    pub fn forward(&self, t: usize) -> &[f64] {
-        &self.fwd[t]
-    }
-    /// The pre-capture vector at `t` (local scenarios only).
-    pub fn alpha(&self, t: usize) -> &[f64] {
-        &self.alpha[t]
-    }
-    /// `W_t` (read only).
-    pub fn backward(&self, t: usize) -> &[f64] {
-        &self.back[t]
-    }
-    /// `sum_{s <= t, s < t_max} |M_s|`.
-    pub fn prefix(&self, t: usize) -> f64 {
-        self.prefix[t]
-    }
 }
 
 /// `E[T]` of padded `paths` by the dense recursion (no tables kept).

@@ -8,6 +8,7 @@
 //! - [`optimal_paths`]: the best joint fixed-path plan by enumeration (tiny instances);
 //! - [`reroute`]: `resilient`'s whole-path re-route of one robot (a linearised best response);
 //! - [`dense`]: the incremental exact evaluator the planners search with;
+//! - [`tables`]: one plan's evaluator tables, updated lazily, with an undo journal;
 //! - [`sampled`]: `resilient`'s scalable mode on sampled failure histories;
 //! - [`memo`]: history planners, their decision memo and the per-run registry;
 //! - [`belief`]: the one belief update FHPE and the MILP plan on.
@@ -22,3 +23,4 @@ pub mod optimal_paths;
 pub mod reroute;
 pub mod resilient;
 pub mod sampled;
+pub mod tables;

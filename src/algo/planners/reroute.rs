@@ -29,7 +29,8 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use super::dense::{Dense, Tables};
+use super::dense::Dense;
+use super::tables::Tables;
 use crate::graph::NodeId;
 use crate::model::{CaptureRule, ExecFailures, Scenario};
 

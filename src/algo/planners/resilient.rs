@@ -40,9 +40,10 @@
 
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
-use super::dense::{dense_exact_reason, Dense, SparseDelta, Tables, MAX_DENSE_ROBOTS};
+use super::dense::{dense_exact_reason, Dense, SparseDelta, MAX_DENSE_ROBOTS};
 use super::reroute;
 use super::sampled::{self, Sampled};
+use super::tables::Tables;
 use crate::algo::{Algorithm, ParamProblems, PrepareContext, Prepared};
 use crate::exact::{self, ExactLimits};
 use crate::graph::{Graph, NodeId};
@@ -353,6 +354,7 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
     // exchanges: two robots swap their path suffixes where their nodes
     // allow it (a move no window of one robot can make), then descend again
     for _ in 0..p.exchanges {
+        tables.settle(&mut d);
         let Some((r1, r2, t)) = best_exchange(&mut d, &tables, &mut stats) else {
             break;
         };
@@ -385,6 +387,7 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
             Some(cand)
         },
     );
+    tables.settle(&mut d);
     stats.planned = tables.mean_capture_time();
     let mut paths = tables.paths;
     if approx {
@@ -444,6 +447,8 @@ fn whole_path_rounds(
                 ..Start::ALL
             };
             local_search_in(d, &mut t2, p.window.max(1), p.max_sweeps, stats, start);
+            t2.settle(d);
+            tables.settle(d);
             let cur = tables.mean_capture_time();
             if t2.mean_capture_time() < cur - 1e-10 * cur.max(1.0) {
                 *tables = t2;
@@ -561,6 +566,11 @@ fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize)
     for q in paths[i].iter_mut() {
         *q = start;
     }
+    // where mass cannot leave the alive sets containing robot `i`, the
+    // other sets' mass is the same whatever `i` does: the walks are then
+    // stepped and scored on robot `i`'s sets alone (every score shifts by
+    // the same amount, to rounding, far inside the 1e-12 tie margin)
+    let only = (d.delta_sets(i).len() < d.ns).then_some(i);
     d.initial(&mut bufs[0]);
     for t in 1..=tm {
         let depth = h.min(tm + 1 - t);
@@ -569,7 +579,7 @@ fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize)
         construct_dfs(
             d,
             paths,
-            i,
+            (i, only),
             t,
             depth,
             0,
@@ -594,7 +604,7 @@ fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize)
 fn construct_dfs(
     d: &mut Dense,
     paths: &[Vec<NodeId>],
-    i: usize,
+    (i, only): (usize, Option<usize>),
     t0: usize,
     depth: usize,
     k: usize,
@@ -622,11 +632,17 @@ fn construct_dfs(
         scratch.copy_from_slice(&bufs[k]);
         let (lo, hi) = bufs.split_at_mut(k + 1);
         let _ = lo;
-        d.step(t as u32, &prev, &pos, scratch, &mut hi[0]);
-        let here = if t < tm {
-            hi[0].iter().sum::<f64>()
-        } else {
+        d.step_in(t as u32, &prev, &pos, scratch, &mut hi[0], only);
+        let n = d.n;
+        let here = if t >= tm {
             0.0
+        } else if only.is_some() {
+            (0..d.ns)
+                .filter(|&a| a >> i & 1 == 1)
+                .map(|a| hi[0][a * n..(a + 1) * n].iter().sum::<f64>())
+                .fold(0.0, |x, y| x + y)
+        } else {
+            hi[0].iter().sum::<f64>()
         };
         let acc2 = acc + here;
         if k + 1 == depth {
@@ -651,7 +667,7 @@ fn construct_dfs(
             construct_dfs(
                 d,
                 paths,
-                i,
+                (i, only),
                 t0,
                 depth,
                 k + 1,
@@ -782,9 +798,10 @@ fn iterated_local_search(
         if walk[..] == tb.paths[r][a..=b] {
             continue;
         }
+        tb.settle(d);
         let before = tb.mean_capture_time();
-        let saved = tb.clone();
-        tb.apply(d, r, a, &walk);
+        tb.begin();
+        tb.apply(r, a, &walk);
         let w = if guided {
             p.window.clamp(1, 3)
         } else {
@@ -796,14 +813,16 @@ fn iterated_local_search(
             robot: Some(r),
         };
         local_search_in(d, tb, w, p.max_sweeps, stats, start);
+        tb.settle(d);
         if tb.mean_capture_time() < before - 1e-10 * before.max(1.0) {
+            tb.commit();
             if guided {
                 stats.guided_kept += 1;
             } else {
                 stats.kicks_kept += 1;
             }
         } else {
-            *tb = saved;
+            tb.rollback();
         }
     }
 }
@@ -878,20 +897,8 @@ fn local_search_in(
                     if b > tm {
                         break;
                     }
-                    let cur = tb.mean_capture_time();
-                    let mut w = Window {
-                        r,
-                        a,
-                        b,
-                        base: tb.prefix(a - 1),
-                        best: cur - 1e-10 * cur.max(1.0),
-                        best_walk: Vec::new(),
-                        walk: vec![0; l],
-                        bufs: &mut bufs,
-                        scratch: &mut scratch,
-                        candidates: 0,
-                    };
-                    if d.local() {
+                    let (walk, candidates) = if d.local() {
+                        tb.ready(d, b, b);
                         if searched_for != Some(r) {
                             // the buffers hold zeros outside `sets[r]` only after this
                             for x in deltas.iter_mut().chain(ys.iter_mut()) {
@@ -899,12 +906,13 @@ fn local_search_in(
                             }
                             searched_for = Some(r);
                         }
-                        let cur = tb.mean_capture_time();
+                        // every strict improvement is found (the first
+                        // best walk, whatever the threshold below it) ...
                         let mut sw = SparseWindow {
                             r,
                             a,
                             b,
-                            best: -1e-10 * cur.max(1.0),
+                            best: 0.0,
                             best_walk: Vec::new(),
                             walk: vec![0; l],
                             deltas: &mut deltas,
@@ -914,16 +922,42 @@ fn local_search_in(
                         };
                         sw.deltas[0].clear(d.n, sw.sets);
                         sparse_dfs(d, tb, &mut sw, 0, 0.0);
-                        w.candidates = sw.candidates;
-                        w.best_walk = sw.best_walk;
+                        // ... and kept if it beats `-1e-10 max(E[T], 1)`;
+                        // `E[T] <= t_max`, so only a change above twice the
+                        // threshold at `t_max` needs the exact `E[T]`, whose
+                        // forward tables would otherwise wait (rare)
+                        let kept = !sw.best_walk.is_empty()
+                            && (sw.best < -2e-10 * (tm as f64).max(1.0) || {
+                                tb.settle(d);
+                                let cur = tb.mean_capture_time();
+                                sw.best < -1e-10 * cur.max(1.0)
+                            });
+                        let walk = if kept { sw.best_walk } else { Vec::new() };
+                        (walk, sw.candidates)
                     } else {
+                        // the dense search compares whole `E[T]`s
+                        tb.settle(d);
+                        tb.ready(d, 0, (b + 1).min(tm));
+                        let cur = tb.mean_capture_time();
+                        let mut w = Window {
+                            r,
+                            a,
+                            b,
+                            base: tb.prefix(a - 1),
+                            best: cur - 1e-10 * cur.max(1.0),
+                            best_walk: Vec::new(),
+                            walk: vec![0; l],
+                            bufs: &mut bufs,
+                            scratch: &mut scratch,
+                            candidates: 0,
+                        };
                         w.bufs[0].copy_from_slice(tb.forward(a - 1));
                         window_dfs(d, tb, &mut w, 0, 0.0);
-                    }
-                    stats.candidates += w.candidates;
-                    if !w.best_walk.is_empty() {
-                        let walk = std::mem::take(&mut w.best_walk);
-                        tb.apply(d, r, a, &walk);
+                        (w.best_walk, w.candidates)
+                    };
+                    stats.candidates += candidates;
+                    if !walk.is_empty() {
+                        tb.apply(r, a, &walk);
                         stats.accepted += 1;
                         improved = true;
                         let lo = a.saturating_sub(reach).max(1);
