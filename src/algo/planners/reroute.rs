@@ -114,7 +114,7 @@ impl Others {
         Some(Others {
             r,
             ns: d.ns,
-            rest: Tables::new(&mut d, rest),
+            rest: Tables::without_alpha(&mut d, rest),
             alive: survival(s, r),
         })
     }

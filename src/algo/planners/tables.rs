@@ -66,6 +66,17 @@ enum Row {
 impl Tables {
     /// Builds every table for `paths` (padded to `t_max + 1`).
     pub fn new(d: &mut Dense, paths: Vec<Vec<NodeId>>) -> Self {
+        Self::build(d, paths, true)
+    }
+
+    /// The tables without the pre-capture vectors (a third of the memory),
+    /// for reading `M_t` and `W_t` only: no window search on them
+    /// ([`Tables::alpha`] panics).
+    pub fn without_alpha(d: &mut Dense, paths: Vec<Vec<NodeId>>) -> Self {
+        Self::build(d, paths, false)
+    }
+
+    fn build(d: &mut Dense, paths: Vec<Vec<NodeId>>, alpha: bool) -> Self {
         let tm = d.s.t_max as usize;
         let len = d.len();
         let mut t = Tables {
@@ -73,7 +84,7 @@ impl Tables {
             fwd: vec![vec![0.0; len]; tm + 1],
             back: vec![vec![0.0; len]; tm + 1],
             prefix: vec![0.0; tm + 1],
-            alpha: if d.local() {
+            alpha: if alpha && d.local() {
                 vec![vec![0.0; len]; tm + 1]
             } else {
                 Vec::new()
