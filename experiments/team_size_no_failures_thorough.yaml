@@ -1,5 +1,5 @@
 # experiments/team_size_no_failures.yaml with the thorough search of issue 14
-# (200 random and 600 guided kicks after the default search): better
+# (100 random and 500 guided kicks after the default search): better
 # stand-ins for OPT_k, the best failure-free fixed plan of k robots, and so
 # a lower (better) estimate of Table II's alive-set floor. Run:
 #   cargo run --release -- run experiments/team_size_no_failures_thorough.yaml --out docs/results/planners/thorough/team_size_no_failures
@@ -11,7 +11,7 @@ target: {motion: random_walk, start: uniform_excluding_depot_neighbourhood}
 failure: {predeployment: 0.0}
 capture: node
 horizon: 2n
-algorithm: {resilient_planner: {kicks: 200, guided_kicks: 600}}
+algorithm: {resilient_planner: {kicks: 100, guided_kicks: 500}}
 evaluation: {runs: 1000, exact: true}
 sweep:
   graph: [museum, office]

@@ -1,5 +1,5 @@
 //! Speed figures of the planners (MUSEUM, paper protocol): planning time of
-//! `resilient_planner`, time per FHPE decision, time per MILP decision (in a
+//! `resilient_planner` (default and thorough search), time per FHPE decision, time per MILP decision (in a
 //! `--features milp` build), and the dense evaluator against
 //! [`crate::exact::evaluate`]. `rmures bench --what planners` prints [`report`].
 
@@ -53,6 +53,27 @@ pub fn report(robots: usize) -> anyhow::Result<String> {
             st.accepted,
             st.candidates
         );
+        if name.starts_with("pre") {
+            // the thorough search of experiments/table2_planners_thorough.yaml
+            let thorough = ResilientPlannerParams {
+                kicks: 100,
+                guided_kicks: 500,
+                ..ResilientPlannerParams::default()
+            };
+            let c0 = super::training::thread_cpu_seconds();
+            let t = Instant::now();
+            let (p, st) = plan(&s, &thorough);
+            let secs = t.elapsed().as_secs_f64();
+            let cpu = c0
+                .zip(super::training::thread_cpu_seconds())
+                .map_or(secs, |(a, b)| b - a);
+            let ex = exact::evaluate(&s, &p, &ExactLimits::default())?;
+            let _ = writeln!(
+                out,
+                "  resilient_planner, thorough search (kicks 100, guided_kicks 500): {cpu:.2} s CPU ({secs:.2} s wall); exact RS {:.4}; {} + {} kicks kept",
+                ex.resiliency_score, st.kicks_kept, st.guided_kept
+            );
+        }
     }
     let s = museum_scenario(n, FailureModel::none(n))?;
     let f =

@@ -47,8 +47,8 @@ sweep:
   - 0.3
   algorithm:
   - resilient_planner:
-      kicks: 200
-      guided_kicks: 600
+      kicks: 100
+      guided_kicks: 500
   - adaptive_planner:
-      kicks: 200
-      guided_kicks: 600
+      kicks: 100
+      guided_kicks: 500

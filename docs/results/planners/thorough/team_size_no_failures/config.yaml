@@ -27,9 +27,9 @@ algorithm:
     failure_samples: 32
     sampled_rebuilds: 1
     exchanges: 0
-    kicks: 200
+    kicks: 100
     reroutes: 0
-    guided_kicks: 600
+    guided_kicks: 500
 evaluation:
   runs: 1000
   exact: true
