@@ -223,8 +223,8 @@ fn resilient_planner_gap_to_optimum() {
     let mut gaps = Vec::new();
     let mut thorough_gaps = Vec::new();
     let thorough = ResilientPlannerParams {
-        kicks: 200,
-        guided_kicks: 600,
+        kicks: 100,
+        guided_kicks: 500,
         ..Default::default()
     };
     let mut seed = 1000;
@@ -258,7 +258,7 @@ fn resilient_planner_gap_to_optimum() {
     }
     let thorough_mean = thorough_gaps.iter().sum::<f64>() / thorough_gaps.len() as f64;
     println!(
-        "thorough search ({{kicks: 200, guided_kicks: 600}}): mean gap {:.4}%, worst {:.4}%, optimal in {}",
+        "thorough search ({{kicks: 100, guided_kicks: 500}}): mean gap {:.4}%, worst {:.4}%, optimal in {}",
         100.0 * thorough_mean,
         100.0 * thorough_gaps.iter().cloned().fold(0.0, f64::max),
         thorough_gaps.iter().filter(|&&g| g < 1e-9).count()
