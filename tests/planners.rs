@@ -1135,3 +1135,98 @@ fn a_step_restricted_to_one_robots_alive_sets_gives_their_rows_bit_for_bit() {
         }
     }
 }
+
+/// The window search's filter at a window's last step: for every move, the
+/// estimate from `Y Delta` and the capture's few rewritten entries agrees
+/// with the exact sparse score within the error bound the search allows
+/// for it (so a move the filter rules out is one the exact score rejects).
+#[test]
+fn the_last_steps_capture_filter_is_within_its_rounding_bound_of_the_exact_score() {
+    use rmures::algo::planners::dense::{Dense, SparseDelta};
+    use rmures::algo::planners::tables::Tables;
+    let (mut seed, mut moves, mut sensors) = (9700, 0, 0);
+    while moves < 2000 {
+        seed += 1;
+        let s = random_instance(seed);
+        let mut d = Dense::new(&s);
+        if !d.local() || dense::dense_exact_reason(&s).is_some() {
+            continue;
+        }
+        let mut rng = stream(seed, 85, Purpose::Setup, 0);
+        let tm = s.t_max as usize;
+        let mut pick = |m: usize| (rng.next_u64() % m as u64) as usize;
+        let walk = |from: NodeId, len: usize, pick: &mut dyn FnMut(usize) -> usize| {
+            let mut w = vec![from];
+            for _ in 0..len {
+                let nb = s.graph.closed_neighbourhood(*w.last().unwrap());
+                w.push(nb[pick(nb.len())] as NodeId);
+            }
+            w
+        };
+        let paths: Vec<Vec<NodeId>> = s.starts.iter().map(|&q| walk(q, tm, &mut pick)).collect();
+        let tb = Tables::new(&mut d, paths.clone());
+        let r = pick(s.num_robots());
+        let a = 1 + pick(tm);
+        let b = a + pick(tm + 1 - a);
+        let new = walk(paths[r][a - 1], b - a, &mut pick)[1..].to_vec();
+        let (n, ns) = (d.n, d.ns);
+        let sets = d.delta_sets(r);
+        // Y Delta_{b-1} for the walk `new` at steps a..b-1
+        let (mut delta, mut y) = (SparseDelta::new(n, ns), SparseDelta::new(n, ns));
+        let mut next = SparseDelta::new(n, ns);
+        let mut acc = 0.0;
+        for t in a..=b {
+            d.y_sparse(t as u32, &sets, &mut delta, &mut y);
+            if t == b {
+                break;
+            }
+            let mut pos: Vec<NodeId> = paths.iter().map(|p| p[t]).collect();
+            pos[r] = new[t - a];
+            d.delta_capture(
+                &y,
+                r,
+                pos[r],
+                paths[r][t],
+                &pos,
+                tb.alpha(t),
+                &sets,
+                &mut next,
+            );
+            if t < tm {
+                acc += next.sum(n, &sets);
+            }
+            std::mem::swap(&mut delta, &mut next);
+        }
+        let old = paths[r][b];
+        let mut pos: Vec<NodeId> = paths.iter().map(|p| p[b]).collect();
+        let wb = tb.backward(b);
+        let filter = d.capture_filter(&y, r, old, &pos, wb, &sets);
+        let (dot, abs) = y.dot_and_abs(wb, n, &sets);
+        let terms = (sets.len() * (y.supp.len() + 2)) as f64;
+        let from = if b == a {
+            paths[r][a - 1]
+        } else {
+            new[b - a - 1]
+        };
+        for &x in s.graph.closed_neighbourhood(from) {
+            let x = x as NodeId;
+            pos[r] = x;
+            d.delta_capture(&y, r, x, old, &pos, tb.alpha(b), &sets, &mut next);
+            let exact = acc + next.dot(wb, n, &sets);
+            let (change, change_abs) = filter.change(&y, (x, old), tb.alpha(b), wb);
+            let estimate = acc + dot + change;
+            let bound = (2.0 * terms + 8.0) * f64::EPSILON * (acc.abs() + abs + change_abs)
+                + f64::MIN_POSITIVE;
+            assert!(
+                (estimate - exact).abs() <= bound,
+                "seed {seed}, move to {x}: estimate {estimate}, exact {exact}, bound {bound}"
+            );
+            moves += 1;
+        }
+        sensors += usize::from(s.failure.sensors());
+    }
+    assert!(
+        sensors > 10,
+        "only {sensors} scenarios with stationary sensors"
+    );
+}

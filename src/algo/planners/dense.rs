@@ -71,6 +71,56 @@ pub struct Dense<'a> {
     pub unwatched_moves: bool,
 }
 
+/// What [`Dense::delta_capture`] adds to `w . y` at one step, by move
+/// ([`CaptureFilter::change`]): the entries it rewrites are the nodes of
+/// the robots and sensors (zeroed), and robot `r`'s new and old nodes (its
+/// pre-capture mass moved from one to the other). Rounded differently from
+/// the dot product of the difference it writes, so only a filter: the
+/// window search scores exactly the moves the estimate cannot rule out.
+pub struct CaptureFilter {
+    /// Per alive set: row offset, whether it holds `r`, its zeroed nodes
+    /// other than `r`'s (a range of `nodes`), whether `old` is among them.
+    sets: Vec<(usize, bool, (usize, usize), bool)>,
+    nodes: Vec<NodeId>,
+    /// `(sum, sum of absolute values)` of the change common to every move.
+    common: (f64, f64),
+}
+
+impl CaptureFilter {
+    /// `(sum, sum of absolute values)` of `(out - y) w` when robot `r`
+    /// moves to `x` instead of `old` (`alpha`: the plan's pre-capture
+    /// vector at this step).
+    pub fn change(
+        &self,
+        y: &SparseDelta,
+        (x, old): (NodeId, NodeId),
+        alpha: &[f64],
+        w: &[f64],
+    ) -> (f64, f64) {
+        let (mut sum, mut abs) = self.common;
+        for &(base, has_r, (from, to), old_zeroed) in &self.sets {
+            if !has_r {
+                continue;
+            }
+            let zeroed = &self.nodes[from..to];
+            if !zeroed.contains(&x) {
+                // zeroed by `r`, and its pre-capture mass caught there
+                let v = if x != old { -alpha[base + x] } else { 0.0 };
+                let change = (v - y.data[base + x]) * w[base + x];
+                sum += change;
+                abs += change.abs();
+            }
+            if x != old && !old_zeroed {
+                // the mass `r` caught on `old` stays uncaught
+                let change = alpha[base + old] * w[base + old];
+                sum += change;
+                abs += change.abs();
+            }
+        }
+        (sum, abs)
+    }
+}
+
 /// A difference of two state vectors, with the nodes where it may be non-zero.
 #[derive(Clone)]
 pub struct SparseDelta {
@@ -152,6 +202,19 @@ impl SparseDelta {
             }
         }
         acc
+    }
+    /// `w . self` and the sum of the products' absolute values (in no
+    /// particular order: for bounds, not for scores).
+    pub fn dot_and_abs(&self, w: &[f64], n: usize, sets: &[usize]) -> (f64, f64) {
+        let (mut dot, mut abs) = (0.0, 0.0);
+        for &a in sets {
+            for &u in &self.supp {
+                let p = self.data[a * n + u] * w[a * n + u];
+                dot += p;
+                abs += p.abs();
+            }
+        }
+        (dot, abs)
     }
     /// `w . self`.
     pub fn dot(&self, w: &[f64], n: usize, sets: &[usize]) -> f64 {
@@ -443,16 +506,7 @@ impl<'a> Dense<'a> {
             if a == 0 && !self.sensors_at_start {
                 continue;
             }
-            let covered = |v: NodeId| {
-                (0..self.nr).any(|q| {
-                    q != r
-                        && if a >> q & 1 == 1 {
-                            pos[q] == v
-                        } else {
-                            self.sensors_at_start && self.s.starts[q] == v
-                        }
-                })
-            };
+            let covered = |v: NodeId| self.captures(a, v, pos, Some(r));
             for q in 0..self.nr {
                 if a >> q & 1 == 1 {
                     out.data[base + pos[q]] = 0.0;
@@ -469,6 +523,69 @@ impl<'a> Dense<'a> {
                 }
             }
         }
+    }
+
+    /// True if a robot of alive set `a` at `pos` (other than `skip`), or a
+    /// sensor left by a robot out of it, stands on `v`: the entries
+    /// [`Dense::delta_capture`] zeroes.
+    fn captures(&self, a: usize, v: NodeId, pos: &[NodeId], skip: Option<usize>) -> bool {
+        (0..self.nr).any(|q| {
+            Some(q) != skip
+                && if a >> q & 1 == 1 {
+                    pos[q] == v
+                } else {
+                    self.sensors_at_start && self.s.starts[q] == v
+                }
+        })
+    }
+
+    /// [`Dense::delta_capture`]'s change of `w . y` for robot `r`'s moves at
+    /// one step, from what does not depend on the move (`pos`: the team's
+    /// nodes, `r`'s ignored; `old`: its node in the plan). See [`CaptureFilter`].
+    pub fn capture_filter(
+        &self,
+        y: &SparseDelta,
+        r: usize,
+        old: NodeId,
+        pos: &[NodeId],
+        w: &[f64],
+        sets: &[usize],
+    ) -> CaptureFilter {
+        let n = self.n;
+        let mut f = CaptureFilter {
+            sets: Vec::with_capacity(sets.len()),
+            nodes: Vec::new(),
+            common: (0.0, 0.0),
+        };
+        for &a in sets {
+            if a == 0 && !self.sensors_at_start {
+                continue;
+            }
+            let base = a * n;
+            let from = f.nodes.len();
+            for q in 0..self.nr {
+                let v = if a >> q & 1 == 1 {
+                    if q == r {
+                        continue;
+                    }
+                    pos[q]
+                } else if self.sensors_at_start {
+                    self.s.starts[q]
+                } else {
+                    continue;
+                };
+                if !f.nodes[from..].contains(&v) {
+                    f.nodes.push(v);
+                    let change = -y.data[base + v] * w[base + v];
+                    f.common.0 += change;
+                    f.common.1 += change.abs();
+                }
+            }
+            let old_zeroed = f.nodes[from..].contains(&old);
+            f.sets
+                .push((base, a >> r & 1 == 1, (from, f.nodes.len()), old_zeroed));
+        }
+        f
     }
 
     /// Puts alive set `a`'s robots, at their nodes `prev`, in `self.robots`

@@ -1035,9 +1035,34 @@ fn sparse_dfs(d: &mut Dense, tb: &Tables, w: &mut SparseWindow, k: usize, acc: f
         d.y_sparse(t as u32, w.sets, &mut dl[k], &mut w.ys[k]);
     }
     let mut pos: Vec<NodeId> = tb.paths.iter().map(|q| q[t]).collect();
+    // at the window's last step a move's change is `acc + W_b . Delta_b`;
+    // `Delta_b` differs from `Y Delta_{b-1}` only at the few entries the
+    // capture rewrites, so that dot product plus their change estimates
+    // the score to rounding. A move whose estimate is not below the best
+    // by more than any rounding could account for cannot be kept, and is
+    // not scored exactly (the same choices, bit for bit, at a fraction of
+    // the cost: most moves are worse than the plan)
+    let last = (t == w.b).then(|| {
+        let wb = tb.backward(t);
+        let (dot, abs) = w.ys[k].dot_and_abs(wb, n, w.sets);
+        let terms = (w.sets.len() * (w.ys[k].supp.len() + 2)) as f64;
+        let filter = d.capture_filter(&w.ys[k], r, old, &pos, wb, w.sets);
+        (filter, dot, abs, (2.0 * terms + 8.0) * f64::EPSILON)
+    });
     for x in moves {
         w.walk[k] = x;
         pos[r] = x;
+        if let Some((filter, dot, abs, rel)) = &last {
+            let (change, change_abs) =
+                filter.change(&w.ys[k], (x, old), tb.alpha(t), tb.backward(t));
+            let (dot, abs, rel) = (*dot, *abs, *rel);
+            let estimate = acc + dot + change;
+            let error = rel * (acc.abs() + abs + change_abs) + f64::MIN_POSITIVE;
+            if estimate - error >= w.best {
+                w.candidates += 1;
+                continue;
+            }
+        }
         {
             let (lo, hi) = w.deltas.split_at_mut(k + 1);
             let _ = lo;
