@@ -922,12 +922,7 @@ fn sparse_window_scores_are_exact_and_the_alive_set_restriction_changes_no_bit()
         let tm = s.t_max as usize;
         let mut pick = |m: usize| (rng.next_u64() % m as u64) as usize;
         let walk_from = |from: NodeId, len: usize, pick: &mut dyn FnMut(usize) -> usize| {
-            let mut w = vec![from];
-            for _ in 0..len {
-                let nb = s.graph.closed_neighbourhood(*w.last().unwrap());
-                w.push(nb[pick(nb.len())] as NodeId);
-            }
-            w
+            random_walk_from(&s.graph, from, len, pick)
         };
         let paths: Vec<Vec<NodeId>> = s
             .starts
@@ -984,6 +979,22 @@ fn sparse_window_scores_are_exact_and_the_alive_set_restriction_changes_no_bit()
     );
 }
 
+/// A walk of `len` random moves from `from` (which comes first), each move
+/// drawn by `pick(number of choices)`.
+fn random_walk_from(
+    g: &Graph,
+    from: NodeId,
+    len: usize,
+    pick: &mut dyn FnMut(usize) -> usize,
+) -> Vec<NodeId> {
+    let mut w = vec![from];
+    for _ in 0..len {
+        let nb = g.closed_neighbourhood(*w.last().unwrap());
+        w.push(nb[pick(nb.len())] as NodeId);
+    }
+    w
+}
+
 /// Every entry of `tb` (brought up to date first), as bits.
 fn table_bits(d: &mut dense::Dense, tb: &mut rmures::algo::planners::tables::Tables) -> Vec<u64> {
     let tm = d.s.t_max as usize;
@@ -1023,12 +1034,7 @@ fn lazy_tables_equal_eager_ones_and_a_rollback_restores_every_bit() {
         let mut rng = stream(seed, 81, Purpose::Setup, 0);
         let mut pick = |m: usize| (rng.next_u64() % m as u64) as usize;
         let walk = |from: NodeId, len: usize, pick: &mut dyn FnMut(usize) -> usize| {
-            let mut w = vec![from];
-            for _ in 0..len {
-                let nb = s.graph.closed_neighbourhood(*w.last().unwrap());
-                w.push(nb[pick(nb.len())] as NodeId);
-            }
-            w
+            random_walk_from(&s.graph, from, len, pick)
         };
         let paths: Vec<Vec<NodeId>> = s.starts.iter().map(|&q| walk(q, tm, &mut pick)).collect();
         let mut tb = Tables::new(&mut d, paths);
@@ -1156,12 +1162,7 @@ fn the_last_steps_capture_filter_is_within_its_rounding_bound_of_the_exact_score
         let tm = s.t_max as usize;
         let mut pick = |m: usize| (rng.next_u64() % m as u64) as usize;
         let walk = |from: NodeId, len: usize, pick: &mut dyn FnMut(usize) -> usize| {
-            let mut w = vec![from];
-            for _ in 0..len {
-                let nb = s.graph.closed_neighbourhood(*w.last().unwrap());
-                w.push(nb[pick(nb.len())] as NodeId);
-            }
-            w
+            random_walk_from(&s.graph, from, len, pick)
         };
         let paths: Vec<Vec<NodeId>> = s.starts.iter().map(|&q| walk(q, tm, &mut pick)).collect();
         let tb = Tables::new(&mut d, paths.clone());
