@@ -913,27 +913,20 @@ fn sparse_window_scores_are_exact_and_the_alive_set_restriction_changes_no_bit()
     let (mut seed, mut checked, mut restricted) = (7000, 0, 0);
     while checked < 150 {
         seed += 1;
-        let s = random_instance(seed);
-        let mut d = Dense::new(&s);
-        if !d.local() || dense::dense_exact_reason(&s).is_some() {
+        let Some(WindowCase {
+            s,
+            paths,
+            r,
+            a,
+            b,
+            new,
+        }) = random_window_case(seed, 79)
+        else {
             continue;
-        }
-        let mut rng = stream(seed, 79, Purpose::Setup, 0);
-        let tm = s.t_max as usize;
-        let mut pick = |m: usize| (rng.next_u64() % m as u64) as usize;
-        let walk_from = |from: NodeId, len: usize, pick: &mut dyn FnMut(usize) -> usize| {
-            random_walk_from(&s.graph, from, len, pick)
         };
-        let paths: Vec<Vec<NodeId>> = s
-            .starts
-            .iter()
-            .map(|&q| walk_from(q, tm, &mut pick))
-            .collect();
+        let mut d = Dense::new(&s);
+        let tm = s.t_max as usize;
         let tb = Tables::new(&mut d, paths.clone());
-        let r = pick(s.num_robots());
-        let a = 1 + pick(tm);
-        let b = a + pick(tm + 1 - a);
-        let new = walk_from(paths[r][a - 1], b + 1 - a, &mut pick)[1..].to_vec();
         let mut changed = paths.clone();
         changed[r][a..=b].copy_from_slice(&new);
         let want = Tables::new(&mut d, changed).mean_capture_time() - tb.mean_capture_time();
@@ -993,6 +986,48 @@ fn random_walk_from(
         w.push(nb[pick(nb.len())] as NodeId);
     }
     w
+}
+
+/// A random plan on a random scenario the sparse window scoring handles
+/// (non-reactive target, `node` capture, exact dense evaluation), and a
+/// window of robot `r` at steps `a..=b` with a random walk `new` for it
+/// (from the plan's node at `a - 1`).
+struct WindowCase {
+    s: Scenario,
+    paths: Vec<Vec<NodeId>>,
+    r: usize,
+    a: usize,
+    b: usize,
+    new: Vec<NodeId>,
+}
+
+/// [`WindowCase`] from `seed` (the draws from stream `salt`), or `None`
+/// when the scenario is not one the sparse scoring handles.
+fn random_window_case(seed: u64, salt: u64) -> Option<WindowCase> {
+    let s = random_instance(seed);
+    if !dense::Dense::new(&s).local() || dense::dense_exact_reason(&s).is_some() {
+        return None;
+    }
+    let mut rng = stream(seed, salt, Purpose::Setup, 0);
+    let mut pick = |m: usize| (rng.next_u64() % m as u64) as usize;
+    let tm = s.t_max as usize;
+    let paths: Vec<Vec<NodeId>> = s
+        .starts
+        .iter()
+        .map(|&q| random_walk_from(&s.graph, q, tm, &mut pick))
+        .collect();
+    let r = pick(s.num_robots());
+    let a = 1 + pick(tm);
+    let b = a + pick(tm + 1 - a);
+    let new = random_walk_from(&s.graph, paths[r][a - 1], b + 1 - a, &mut pick)[1..].to_vec();
+    Some(WindowCase {
+        s,
+        paths,
+        r,
+        a,
+        b,
+        new,
+    })
 }
 
 /// Every entry of `tb` (brought up to date first), as bits.
@@ -1153,23 +1188,21 @@ fn the_last_steps_capture_filter_is_within_its_rounding_bound_of_the_exact_score
     let (mut seed, mut moves, mut sensors) = (9700, 0, 0);
     while moves < 2000 {
         seed += 1;
-        let s = random_instance(seed);
-        let mut d = Dense::new(&s);
-        if !d.local() || dense::dense_exact_reason(&s).is_some() {
+        // `new` covers steps a..=b; the last one is the step filtered
+        let Some(WindowCase {
+            s,
+            paths,
+            r,
+            a,
+            b,
+            new,
+        }) = random_window_case(seed, 85)
+        else {
             continue;
-        }
-        let mut rng = stream(seed, 85, Purpose::Setup, 0);
-        let tm = s.t_max as usize;
-        let mut pick = |m: usize| (rng.next_u64() % m as u64) as usize;
-        let walk = |from: NodeId, len: usize, pick: &mut dyn FnMut(usize) -> usize| {
-            random_walk_from(&s.graph, from, len, pick)
         };
-        let paths: Vec<Vec<NodeId>> = s.starts.iter().map(|&q| walk(q, tm, &mut pick)).collect();
+        let mut d = Dense::new(&s);
+        let tm = s.t_max as usize;
         let tb = Tables::new(&mut d, paths.clone());
-        let r = pick(s.num_robots());
-        let a = 1 + pick(tm);
-        let b = a + pick(tm + 1 - a);
-        let new = walk(paths[r][a - 1], b - a, &mut pick)[1..].to_vec();
         let (n, ns) = (d.n, d.ns);
         let sets = d.delta_sets(r);
         // Y Delta_{b-1} for the walk `new` at steps a..b-1
@@ -1201,7 +1234,8 @@ fn the_last_steps_capture_filter_is_within_its_rounding_bound_of_the_exact_score
         let old = paths[r][b];
         let mut pos: Vec<NodeId> = paths.iter().map(|p| p[b]).collect();
         let wb = tb.backward(b);
-        let filter = d.capture_filter(&y, r, old, &pos, wb, &sets);
+        let mut filter = rmures::algo::planners::dense::CaptureFilter::default();
+        d.capture_filter(&y, r, old, &pos, wb, &sets, &mut filter);
         let (dot, abs) = y.dot_and_abs(wb, n, &sets);
         let terms = (sets.len() * (y.supp.len() + 2)) as f64;
         let from = if b == a {

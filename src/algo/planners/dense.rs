@@ -77,6 +77,7 @@ pub struct Dense<'a> {
 /// pre-capture mass moved from one to the other). Rounded differently from
 /// the dot product of the difference it writes, so only a filter: the
 /// window search scores exactly the moves the estimate cannot rule out.
+#[derive(Default)]
 pub struct CaptureFilter {
     /// Per alive set: row offset, whether it holds `r`, its zeroed nodes
     /// other than `r`'s (a range of `nodes`), whether `old` is among them.
@@ -541,7 +542,8 @@ impl<'a> Dense<'a> {
 
     /// [`Dense::delta_capture`]'s change of `w . y` for robot `r`'s moves at
     /// one step, from what does not depend on the move (`pos`: the team's
-    /// nodes, `r`'s ignored; `old`: its node in the plan). See [`CaptureFilter`].
+    /// nodes, `r`'s ignored; `old`: its node in the plan), written into `f`
+    /// (its buffers reused). See [`CaptureFilter`].
     pub fn capture_filter(
         &self,
         y: &SparseDelta,
@@ -550,13 +552,12 @@ impl<'a> Dense<'a> {
         pos: &[NodeId],
         w: &[f64],
         sets: &[usize],
-    ) -> CaptureFilter {
+        f: &mut CaptureFilter,
+    ) {
         let n = self.n;
-        let mut f = CaptureFilter {
-            sets: Vec::with_capacity(sets.len()),
-            nodes: Vec::new(),
-            common: (0.0, 0.0),
-        };
+        f.sets.clear();
+        f.nodes.clear();
+        f.common = (0.0, 0.0);
         for &a in sets {
             if a == 0 && !self.sensors_at_start {
                 continue;
@@ -585,7 +586,6 @@ impl<'a> Dense<'a> {
             f.sets
                 .push((base, a >> r & 1 == 1, (from, f.nodes.len()), old_zeroed));
         }
-        f
     }
 
     /// Puts alive set `a`'s robots, at their nodes `prev`, in `self.robots`

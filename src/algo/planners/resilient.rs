@@ -40,7 +40,7 @@
 
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
-use super::dense::{dense_exact_reason, Dense, SparseDelta, MAX_DENSE_ROBOTS};
+use super::dense::{dense_exact_reason, CaptureFilter, Dense, SparseDelta, MAX_DENSE_ROBOTS};
 use super::reroute;
 use super::sampled::{self, Sampled};
 use super::tables::Tables;
@@ -872,6 +872,7 @@ fn local_search_in(
     let mut deltas = vec![SparseDelta::new(d.n, d.ns); max_window + 1];
     let mut ys = vec![SparseDelta::new(d.n, d.ns); max_window + 1];
     let sets: Vec<Vec<usize>> = (0..nr).map(|r| d.delta_sets(r)).collect();
+    let mut filter = CaptureFilter::default();
     let mut searched_for: Option<usize> = None;
     // "don't look" bits: a window start is re-examined only after a change
     // nearby in time (of any robot) since it was last examined
@@ -918,6 +919,7 @@ fn local_search_in(
                             deltas: &mut deltas,
                             ys: &mut ys,
                             sets: &sets[r],
+                            filter: &mut filter,
                             candidates: 0,
                         };
                         sw.deltas[0].clear(d.n, sw.sets);
@@ -989,6 +991,8 @@ struct SparseWindow<'b> {
     ys: &'b mut Vec<SparseDelta>,
     /// The alive sets robot `r`'s change can reach ([`Dense::delta_sets`]).
     sets: &'b [usize],
+    /// The last step's filter (one, reused: the last step does not recurse).
+    filter: &'b mut CaptureFilter,
     candidates: u64,
 }
 
@@ -1046,16 +1050,16 @@ fn sparse_dfs(d: &mut Dense, tb: &Tables, w: &mut SparseWindow, k: usize, acc: f
         let wb = tb.backward(t);
         let (dot, abs) = w.ys[k].dot_and_abs(wb, n, w.sets);
         let terms = (w.sets.len() * (w.ys[k].supp.len() + 2)) as f64;
-        let filter = d.capture_filter(&w.ys[k], r, old, &pos, wb, w.sets);
-        (filter, dot, abs, (2.0 * terms + 8.0) * f64::EPSILON)
+        d.capture_filter(&w.ys[k], r, old, &pos, wb, w.sets, w.filter);
+        (dot, abs, (2.0 * terms + 8.0) * f64::EPSILON)
     });
     for x in moves {
         w.walk[k] = x;
         pos[r] = x;
-        if let Some((filter, dot, abs, rel)) = &last {
+        if let Some((dot, abs, rel)) = last {
             let (change, change_abs) =
-                filter.change(&w.ys[k], (x, old), tb.alpha(t), tb.backward(t));
-            let (dot, abs, rel) = (*dot, *abs, *rel);
+                w.filter
+                    .change(&w.ys[k], (x, old), tb.alpha(t), tb.backward(t));
             let estimate = acc + dot + change;
             let error = rel * (acc.abs() + abs + change_abs) + f64::MIN_POSITIVE;
             if estimate - error >= w.best {

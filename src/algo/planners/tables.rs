@@ -63,6 +63,14 @@ enum Row {
     Back,
 }
 
+/// Puts a spare row (from `pool`, or a new one) in `row`'s place and
+/// returns what was there.
+fn spare_swap(row: &mut Vec<f64>, pool: &mut Vec<Vec<f64>>) -> Vec<f64> {
+    let mut spare = pool.pop().unwrap_or_else(|| vec![0.0; row.len()]);
+    std::mem::swap(row, &mut spare);
+    spare
+}
+
 impl Tables {
     /// Builds every table for `paths` (padded to `t_max + 1`).
     pub fn new(d: &mut Dense, paths: Vec<Vec<NodeId>>) -> Self {
@@ -102,8 +110,7 @@ impl Tables {
         } else {
             0.0
         };
-        t.settle(d);
-        t.ensure_backward(d, 0);
+        t.ready(d, tm, 0);
         t
     }
 
@@ -132,7 +139,7 @@ impl Tables {
         let (mut prev, mut pos) = (Vec::new(), Vec::new());
         while self.fwd_ok <= upto {
             let t = self.fwd_ok;
-            self.save(Row::Fwd, t);
+            self.save_forward(t);
             at_t(&self.paths, t - 1, &mut prev);
             at_t(&self.paths, t, &mut pos);
             self.buf.copy_from_slice(&self.fwd[t - 1]);
@@ -157,14 +164,14 @@ impl Tables {
     fn ensure_backward(&mut self, d: &mut Dense, from: usize) {
         let tm = self.prefix.len() - 1;
         if self.back_ok > tm {
-            self.save(Row::Back, tm);
+            self.save_backward(tm);
             self.back[tm].iter_mut().for_each(|x| *x = 0.0);
             self.back_ok = tm;
         }
         let (mut prev, mut pos) = (Vec::new(), Vec::new());
         while self.back_ok > from {
             let t = self.back_ok - 1;
-            self.save(Row::Back, t);
+            self.save_backward(t);
             at_t(&self.paths, t, &mut prev);
             at_t(&self.paths, t + 1, &mut pos);
             self.buf.copy_from_slice(&self.back[t + 1]);
@@ -177,40 +184,34 @@ impl Tables {
         }
     }
 
-    /// Saves the row about to be overwritten if a journal is open and it
-    /// is not saved yet (a forward row together with its pre-capture row).
-    fn save(&mut self, kind: Row, t: usize) {
+    /// Saves forward row `t` (with its pre-capture row) before it is first
+    /// overwritten while a journal is open.
+    fn save_forward(&mut self, t: usize) {
         let Some(j) = self.journal.as_mut() else {
             return;
         };
-        let saved = match kind {
-            Row::Back => &mut j.back_saved[t],
-            _ => &mut j.fwd_saved[t],
-        };
-        if *saved {
+        if std::mem::replace(&mut j.fwd_saved[t], true) {
             return;
         }
-        *saved = true;
-        let len = self.buf.len();
-        let take = |row: &mut Vec<f64>, pool: &mut Vec<Vec<f64>>| {
-            let mut spare = pool.pop().unwrap_or_else(|| vec![0.0; len]);
-            std::mem::swap(row, &mut spare);
-            spare
-        };
-        match kind {
-            Row::Back => {
-                let old = take(&mut self.back[t], &mut self.pool);
-                j.rows.push((Row::Back, t, old));
-            }
-            _ => {
-                let old = take(&mut self.fwd[t], &mut self.pool);
-                j.rows.push((Row::Fwd, t, old));
-                if !self.alpha.is_empty() {
-                    let old = take(&mut self.alpha[t], &mut self.pool);
-                    j.rows.push((Row::Alpha, t, old));
-                }
-            }
+        let old = spare_swap(&mut self.fwd[t], &mut self.pool);
+        j.rows.push((Row::Fwd, t, old));
+        if !self.alpha.is_empty() {
+            let old = spare_swap(&mut self.alpha[t], &mut self.pool);
+            j.rows.push((Row::Alpha, t, old));
         }
+    }
+
+    /// Saves backward row `t` before it is first overwritten while a
+    /// journal is open.
+    fn save_backward(&mut self, t: usize) {
+        let Some(j) = self.journal.as_mut() else {
+            return;
+        };
+        if std::mem::replace(&mut j.back_saved[t], true) {
+            return;
+        }
+        let old = spare_swap(&mut self.back[t], &mut self.pool);
+        j.rows.push((Row::Back, t, old));
     }
 
     /// Opens the journal: [`Tables::rollback`] returns to this plan and its tables.
