@@ -1155,15 +1155,22 @@ fn a_step_restricted_to_one_robots_alive_sets_gives_their_rows_bit_for_bit() {
                 })
                 .collect();
             let t = 1 + pick(s.t_max as usize) as u32;
-            let (mut full, mut only) = (vec![0.0; n * ns], vec![1.0; n * ns]);
+            let (mut full, mut only) = (vec![0.0; n * ns], vec![f64::NAN; n * ns]);
             d.step(t, &prev, &pos, &mut src.clone(), &mut full);
-            d.step_in(t, &prev, &pos, &mut src, &mut only, Some(r));
+            let rows = d.rows_for(1 << r);
+            assert_eq!(
+                rows,
+                Some(1 << r),
+                "seed {seed}: robot {r}'s sets are closed"
+            );
+            d.step_in(t, &prev, &pos, &mut src, &mut only, rows);
             for a in 0..ns {
                 for v in 0..n {
+                    // the other sets' rows are left as they were
                     let want = if a >> r & 1 == 1 {
                         full[a * n + v]
                     } else {
-                        0.0
+                        f64::NAN
                     };
                     assert_eq!(
                         only[a * n + v].to_bits(),

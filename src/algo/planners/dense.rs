@@ -79,7 +79,7 @@ pub struct Dense<'a> {
 /// window search scores exactly the moves the estimate cannot rule out.
 #[derive(Default)]
 pub struct CaptureFilter {
-    /// Per alive set: row offset, whether it holds `r`, its zeroed nodes
+    /// Per alive set: the set, whether it holds `r`, its zeroed nodes
     /// other than `r`'s (a range of `nodes`), whether `old` is among them.
     sets: Vec<(usize, bool, (usize, usize), bool)>,
     nodes: Vec<NodeId>,
@@ -99,15 +99,17 @@ impl CaptureFilter {
         w: &[f64],
     ) -> (f64, f64) {
         let (mut sum, mut abs) = self.common;
-        for &(base, has_r, (from, to), old_zeroed) in &self.sets {
+        let n = w.len() / y.ns;
+        for &(a, has_r, (from, to), old_zeroed) in &self.sets {
             if !has_r {
                 continue;
             }
+            let base = a * n;
             let zeroed = &self.nodes[from..to];
             if !zeroed.contains(&x) {
                 // zeroed by `r`, and its pre-capture mass caught there
                 let v = if x != old { -alpha[base + x] } else { 0.0 };
-                let change = (v - y.data[base + x]) * w[base + x];
+                let change = (v - y.get(a, x)) * w[base + x];
                 sum += change;
                 abs += change.abs();
             }
@@ -123,10 +125,17 @@ impl CaptureFilter {
 }
 
 /// A difference of two state vectors, with the nodes where it may be non-zero.
+///
+/// Stored node-major (`data[u * ns + a]`, unlike the tables' set-major
+/// rows): the target's moves from a node act on all of its alive sets at
+/// once, as one element-wise loop over `ns` contiguous numbers, and each
+/// entry still receives the same additions in the same order.
 #[derive(Clone)]
 pub struct SparseDelta {
-    /// `ns * n` numbers, zero off `supp`.
-    pub data: Vec<f64>,
+    /// `n * ns` numbers, zero off `supp` (and off the alive sets searched).
+    data: Vec<f64>,
+    /// Alive sets (numbers per node).
+    ns: usize,
     /// Support nodes (for every alive set).
     pub supp: Vec<NodeId>,
     mark: Vec<bool>,
@@ -137,23 +146,37 @@ impl SparseDelta {
     pub fn new(n: usize, ns: usize) -> Self {
         SparseDelta {
             data: vec![0.0; n * ns],
+            ns,
             supp: Vec::new(),
             mark: vec![false; n],
         }
     }
+    /// The entry of alive set `a` at node `u`.
+    #[inline]
+    pub fn get(&self, a: usize, u: NodeId) -> f64 {
+        self.data[u * self.ns + a]
+    }
+    #[inline]
+    fn at(&mut self, a: usize, u: NodeId) -> &mut f64 {
+        &mut self.data[u * self.ns + a]
+    }
+    /// Node `u`'s entries, one per alive set.
+    #[inline]
+    fn node(&self, u: NodeId) -> &[f64] {
+        &self.data[u * self.ns..(u + 1) * self.ns]
+    }
     /// Back to zero (entries outside `sets` are zero already).
-    pub fn clear(&mut self, n: usize, sets: &[usize]) {
-        self.zero_support(n, sets.iter().copied());
+    pub fn clear(&mut self, _n: usize, _sets: &[usize]) {
+        self.clear_support();
     }
     /// Back to zero in every alive set (after a search over other sets).
-    pub fn clear_all(&mut self, n: usize, ns: usize) {
-        self.zero_support(n, 0..ns);
+    pub fn clear_all(&mut self, _n: usize, _ns: usize) {
+        self.clear_support();
     }
-    fn zero_support(&mut self, n: usize, sets: impl Iterator<Item = usize> + Clone) {
+    fn clear_support(&mut self) {
+        let ns = self.ns;
         for &u in &self.supp {
-            for a in sets.clone() {
-                self.data[a * n + u] = 0.0;
-            }
+            self.data[u * ns..(u + 1) * ns].fill(0.0);
             self.mark[u] = false;
         }
         self.supp.clear();
@@ -166,66 +189,98 @@ impl SparseDelta {
         }
     }
     /// A copy of `o`.
-    pub fn copy_from(&mut self, o: &SparseDelta, n: usize, sets: &[usize]) {
+    pub fn copy_from(&mut self, o: &SparseDelta, _n: usize, _sets: &[usize]) {
         // clear only what `o` does not overwrite (the window search copies
         // the same `o` again and again into a `self` that differs from it
         // at a node or two); the support ends in `o`'s order, as after a
         // clear and a copy, so every later sum adds in the same order
+        let ns = self.ns;
         for &u in &self.supp {
             self.mark[u] = false;
             if !o.mark[u] {
-                for &a in sets {
-                    self.data[a * n + u] = 0.0;
-                }
+                self.data[u * ns..(u + 1) * ns].fill(0.0);
             }
         }
         self.supp.clear();
-        for &a in sets {
-            let (dst, src) = (
-                &mut self.data[a * n..(a + 1) * n],
-                &o.data[a * n..(a + 1) * n],
-            );
-            for &u in &o.supp {
-                dst[u] = src[u];
-            }
-        }
         for &u in &o.supp {
+            self.data[u * ns..(u + 1) * ns].copy_from_slice(o.node(u));
             self.mark[u] = true;
         }
         self.supp.extend_from_slice(&o.supp);
     }
-    /// Sum of every entry.
-    pub fn sum(&self, n: usize, sets: &[usize]) -> f64 {
+    /// Sum of every entry (alive set by alive set, each over the support in order).
+    pub fn sum(&self, _n: usize, sets: &[usize]) -> f64 {
         let mut acc = 0.0;
         for &a in sets {
             for &u in &self.supp {
-                acc += self.data[a * n + u];
+                acc += self.get(a, u);
             }
         }
         acc
     }
-    /// `w . self` and the sum of the products' absolute values (in no
-    /// particular order: for bounds, not for scores).
+    /// `w . self` and the sum of the products' absolute values, in no
+    /// particular order (four sums at a time, so not one chain of
+    /// dependent additions): for bounds, not for scores.
     pub fn dot_and_abs(&self, w: &[f64], n: usize, sets: &[usize]) -> (f64, f64) {
-        let (mut dot, mut abs) = (0.0, 0.0);
+        let (mut dot, mut abs) = ([0.0; 4], [0.0; 4]);
         for &a in sets {
-            for &u in &self.supp {
-                let p = self.data[a * n + u] * w[a * n + u];
-                dot += p;
-                abs += p.abs();
+            let row = &w[a * n..(a + 1) * n];
+            let mut quads = self.supp.chunks_exact(4);
+            for q in quads.by_ref() {
+                for k in 0..4 {
+                    let p = self.get(a, q[k]) * row[q[k]];
+                    dot[k] += p;
+                    abs[k] += p.abs();
+                }
+            }
+            for (k, &u) in quads.remainder().iter().enumerate() {
+                let p = self.get(a, u) * row[u];
+                dot[k] += p;
+                abs[k] += p.abs();
             }
         }
-        (dot, abs)
+        let total = |x: [f64; 4]| (x[0] + x[1]) + (x[2] + x[3]);
+        (total(dot), total(abs))
     }
-    /// `w . self`.
+    /// `w . self` (`w` a set-major table row), in [`SparseDelta::sum`]'s order.
     pub fn dot(&self, w: &[f64], n: usize, sets: &[usize]) -> f64 {
         let mut acc = 0.0;
         for &a in sets {
             for &u in &self.supp {
-                acc += self.data[a * n + u] * w[a * n + u];
+                acc += self.get(a, u) * w[a * n + u];
             }
         }
         acc
+    }
+}
+
+crate::nn::simd::avx2_dispatch! {
+    /// The target's moves from the support of `delta` into `out`, every
+    /// alive set's lane at once (`lanes`: the range of alive sets moved):
+    /// `out[v][a] += delta[u][a] * p` for each support node `u` in order
+    /// and each of its moves `(v, p)` in order, so every entry receives
+    /// the same additions in the same order as one set at a time. A zero
+    /// entry adds `+-0`, which leaves the sums' bits (never `-0`).
+    fn move_lanes / move_lanes_portable(
+        supp: &[NodeId],
+        succ: (&[usize], &[u32], &[f64]),
+        delta: &[f64],
+        out: &mut [f64],
+        ns: usize,
+        lanes: (usize, usize),
+    ) {
+        let (start, to, prob) = succ;
+        let (lo, hi) = lanes;
+        for &u in supp {
+            let src = &delta[u * ns + lo..u * ns + hi];
+            for (&v, &p) in to[start[u]..start[u + 1]].iter().zip(&prob[start[u]..start[u + 1]]) {
+                let v = v as usize;
+                let dst = &mut out[v * ns + lo..v * ns + hi];
+                for (o, &x) in dst.iter_mut().zip(src) {
+                    *o += x * p;
+                }
+            }
+        }
     }
 }
 
@@ -300,12 +355,12 @@ impl<'a> Dense<'a> {
             }
         }
         let starts = self.s.starts.clone();
-        self.zero(out, &starts);
+        self.zero(out, &starts, None);
     }
 
-    fn zero(&self, m: &mut [f64], pos: &[NodeId]) {
+    fn zero(&self, m: &mut [f64], pos: &[NodeId], rows: Option<u32>) {
         let n = self.n;
-        for a in 0..self.ns {
+        for a in (0..self.ns).filter(|&a| in_rows(rows, a)) {
             let row = &mut m[a * n..(a + 1) * n];
             if a == 0 && !self.sensors_at_start {
                 continue;
@@ -332,10 +387,11 @@ impl<'a> Dense<'a> {
         self.step_in(t, prev, pos, src, dst, None);
     }
 
-    /// [`Dense::step`], with `only: Some(r)` moving the target only in the
-    /// alive sets that contain robot `r` (the others' rows of `dst` are
-    /// left zero): exact for those sets when mass cannot leave them
-    /// ([`Dense::delta_sets`]), at a fraction of the cost.
+    /// [`Dense::step`], with `rows: Some(m)` computing only the rows of the
+    /// alive sets that contain a robot of the mask `m` and leaving the
+    /// others' rows of `dst` (and of the pre-capture copy) as they are.
+    /// Exact for those sets when their mass depends on nothing outside
+    /// them ([`Dense::rows_for`]), at a fraction of the cost.
     pub fn step_in(
         &mut self,
         t: u32,
@@ -343,7 +399,7 @@ impl<'a> Dense<'a> {
         pos: &[NodeId],
         src: &mut [f64],
         dst: &mut [f64],
-        only: Option<usize>,
+        rows: Option<u32>,
     ) {
         let n = self.n;
         // failures (in place on src, which the caller gives as scratch)
@@ -357,12 +413,12 @@ impl<'a> Dense<'a> {
             schedule_forward(src, dst, n, self.ns);
             src.copy_from_slice(dst);
         }
-        dst.iter_mut().for_each(|x| *x = 0.0);
         for a in 0..self.ns {
-            if only.is_some_and(|r| a >> r & 1 == 0) {
+            if !in_rows(rows, a) {
                 continue;
             }
             let (srow, drow) = (&src[a * n..(a + 1) * n], &mut dst[a * n..(a + 1) * n]);
+            drow.iter_mut().for_each(|x| *x = 0.0);
             if a == 0 && !self.sensors_at_start && !self.unwatched_moves {
                 drow.copy_from_slice(srow);
                 continue;
@@ -387,10 +443,33 @@ impl<'a> Dense<'a> {
                 }
             }
         }
-        if let Some(a) = self.alpha_out.as_mut() {
-            a.copy_from_slice(dst);
+        if let Some(alpha) = self.alpha_out.as_mut() {
+            for a in (0..self.ns).filter(|&a| in_rows(rows, a)) {
+                alpha[a * n..(a + 1) * n].copy_from_slice(&dst[a * n..(a + 1) * n]);
+            }
         }
-        self.zero(dst, pos);
+        self.zero(dst, pos, rows);
+    }
+
+    /// True if robot `r` never fails in execution and no failure is
+    /// scheduled: then mass never leaves, nor enters, the alive sets
+    /// containing `r`, and the other sets do not depend on `r`'s nodes.
+    fn closed(&self, r: usize) -> bool {
+        self.exec[r] == 0.0 && !self.sched.iter().any(|&x| x)
+    }
+
+    /// The `rows` argument of [`Dense::step_in`] and [`Dense::step_back_in`]
+    /// that brings a table row up to date after changes of the nodes of the
+    /// robots in the mask `changed`: their alive sets, when every one of
+    /// them is [closed](Dense::delta_sets); every set otherwise, and for a
+    /// mask with bits beyond the team's (a row never computed).
+    pub fn rows_for(&self, changed: u32) -> Option<u32> {
+        let team = (1u32 << self.nr) - 1;
+        (changed & !team == 0
+            && (0..self.nr)
+                .filter(|&r| changed >> r & 1 == 1)
+                .all(|r| self.closed(r)))
+        .then_some(changed)
     }
 
     /// The alive sets where a change of robot `r`'s nodes can make a
@@ -399,7 +478,7 @@ impl<'a> Dense<'a> {
     /// (in increasing order); otherwise every set. [`SparseDelta`]'s entries
     /// outside them stay zero, so skipping them changes no bit.
     pub fn delta_sets(&self, r: usize) -> Vec<usize> {
-        let closed = self.exec[r] == 0.0 && !self.sched.iter().any(|&x| x);
+        let closed = self.closed(r);
         (0..self.ns)
             .filter(|&a| !closed || a >> r & 1 == 1)
             .collect()
@@ -414,7 +493,6 @@ impl<'a> Dense<'a> {
     /// `out = Y delta` on the support of `delta` (failures, schedule, motion;
     /// no capture), for [`Dense::local`] scenarios.
     pub fn y_sparse(&self, t: u32, sets: &[usize], delta: &mut SparseDelta, out: &mut SparseDelta) {
-        let n = self.n;
         let ns = self.ns;
         for r in 0..self.nr {
             let p = self.exec[r];
@@ -422,10 +500,11 @@ impl<'a> Dense<'a> {
                 for &a in sets {
                     if a >> r & 1 == 1 {
                         let b = a & !(1 << r);
-                        for &u in &delta.supp {
-                            let x = delta.data[a * n + u];
-                            delta.data[b * n + u] += x * p;
-                            delta.data[a * n + u] = x * (1.0 - p);
+                        for j in 0..delta.supp.len() {
+                            let u = delta.supp[j];
+                            let x = delta.get(a, u);
+                            *delta.at(b, u) += x * p;
+                            *delta.at(a, u) = x * (1.0 - p);
                         }
                     }
                 }
@@ -436,7 +515,7 @@ impl<'a> Dense<'a> {
             for a in 0..ns {
                 let k = (a as u64).count_ones();
                 for (j, &u) in delta.supp.iter().enumerate() {
-                    let x = delta.data[a * n + u];
+                    let x = delta.get(a, u);
                     if k == 0 {
                         tmp[j] += x;
                         continue;
@@ -451,35 +530,34 @@ impl<'a> Dense<'a> {
                 }
             }
             for a in 0..ns {
-                for (j, &u) in delta.supp.iter().enumerate() {
-                    delta.data[a * n + u] = tmp[a * delta.supp.len() + j];
+                for j in 0..delta.supp.len() {
+                    let u = delta.supp[j];
+                    *delta.at(a, u) = tmp[a * delta.supp.len() + j];
                 }
             }
         }
-        out.clear(n, sets);
+        out.clear_support();
         for &u in &delta.supp {
             let (lo, hi) = (self.succ_start[u], self.succ_start[u + 1]);
             for &v in &self.succ_v[lo..hi] {
                 out.touch(v as usize);
             }
         }
-        for &a in sets {
-            let base = a * n;
-            if a == 0 && !self.sensors_at_start {
-                for &u in &delta.supp {
-                    out.data[base + u] += delta.data[base + u];
-                }
-                continue;
-            }
+        // alive set 0 (no robot left) keeps its target where it is, unless
+        // sensors watch it; the other sets' entries outside `sets` are zero
+        let still = !self.sensors_at_start && sets.first() == Some(&0);
+        let succ = (&self.succ_start[..], &self.succ_v[..], &self.succ_p[..]);
+        move_lanes(
+            &delta.supp,
+            succ,
+            &delta.data,
+            &mut out.data,
+            ns,
+            (usize::from(still), ns),
+        );
+        if still {
             for &u in &delta.supp {
-                let mu = delta.data[base + u];
-                if mu == 0.0 {
-                    continue;
-                }
-                let (lo, hi) = (self.succ_start[u], self.succ_start[u + 1]);
-                for (&v, &p) in self.succ_v[lo..hi].iter().zip(&self.succ_p[lo..hi]) {
-                    out.data[base + v as usize] += mu * p;
-                }
+                *out.at(0, u) += delta.get(0, u);
             }
         }
     }
@@ -510,17 +588,17 @@ impl<'a> Dense<'a> {
             let covered = |v: NodeId| self.captures(a, v, pos, Some(r));
             for q in 0..self.nr {
                 if a >> q & 1 == 1 {
-                    out.data[base + pos[q]] = 0.0;
+                    *out.at(a, pos[q]) = 0.0;
                 } else if self.sensors_at_start {
-                    out.data[base + self.s.starts[q]] = 0.0;
+                    *out.at(a, self.s.starts[q]) = 0.0;
                 }
             }
             if a >> r & 1 == 1 && x != old {
                 if !covered(x) {
-                    out.data[base + x] -= alpha[base + x];
+                    *out.at(a, x) -= alpha[base + x];
                 }
                 if !covered(old) {
-                    out.data[base + old] += alpha[base + old];
+                    *out.at(a, old) += alpha[base + old];
                 }
             }
         }
@@ -577,14 +655,14 @@ impl<'a> Dense<'a> {
                 };
                 if !f.nodes[from..].contains(&v) {
                     f.nodes.push(v);
-                    let change = -y.data[base + v] * w[base + v];
+                    let change = -y.get(a, v) * w[base + v];
                     f.common.0 += change;
                     f.common.1 += change.abs();
                 }
             }
             let old_zeroed = f.nodes[from..].contains(&old);
             f.sets
-                .push((base, a >> r & 1 == 1, (from, f.nodes.len()), old_zeroed));
+                .push((a, a >> r & 1 == 1, (from, f.nodes.len()), old_zeroed));
         }
     }
 
@@ -631,9 +709,28 @@ impl<'a> Dense<'a> {
         w: &mut [f64],
         out: &mut [f64],
     ) {
+        self.step_back_in(t, prev, pos, w, out, None);
+    }
+
+    /// [`Dense::step_back`], with `rows: Some(m)` computing only the rows
+    /// of the alive sets that contain a robot of `m` (the other rows of
+    /// `out` are left unspecified): exact for those sets under the
+    /// condition of [`Dense::rows_for`].
+    pub fn step_back_in(
+        &mut self,
+        t: u32,
+        prev: &[NodeId],
+        pos: &[NodeId],
+        w: &mut [f64],
+        out: &mut [f64],
+        rows: Option<u32>,
+    ) {
         let n = self.n;
-        self.zero(w, pos);
+        self.zero(w, pos, rows);
         for a in 0..self.ns {
+            if !in_rows(rows, a) {
+                continue;
+            }
             let (wrow, orow) = (&w[a * n..(a + 1) * n], &mut out[a * n..(a + 1) * n]);
             if a == 0 && !self.sensors_at_start && !self.unwatched_moves {
                 orow.copy_from_slice(wrow);
@@ -668,6 +765,12 @@ impl<'a> Dense<'a> {
             }
         }
     }
+}
+
+/// True if alive set `a` is among `rows` ([`Dense::step_in`]).
+#[inline]
+fn in_rows(rows: Option<u32>, a: usize) -> bool {
+    rows.is_none_or(|m| a as u32 & m != 0)
 }
 
 #[inline]

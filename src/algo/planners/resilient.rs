@@ -570,7 +570,7 @@ fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize)
     // other sets' mass is the same whatever `i` does: the walks are then
     // stepped and scored on robot `i`'s sets alone (every score shifts by
     // the same amount, to rounding, far inside the 1e-12 tie margin)
-    let only = (d.delta_sets(i).len() < d.ns).then_some(i);
+    let only = d.rows_for(1 << i);
     d.initial(&mut bufs[0]);
     for t in 1..=tm {
         let depth = h.min(tm + 1 - t);
@@ -604,7 +604,7 @@ fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize)
 fn construct_dfs(
     d: &mut Dense,
     paths: &[Vec<NodeId>],
-    (i, only): (usize, Option<usize>),
+    (i, only): (usize, Option<u32>),
     t0: usize,
     depth: usize,
     k: usize,
@@ -1067,11 +1067,16 @@ fn sparse_dfs(d: &mut Dense, tb: &Tables, w: &mut SparseWindow, k: usize, acc: f
                 continue;
             }
         }
-        {
-            let (lo, hi) = w.deltas.split_at_mut(k + 1);
-            let _ = lo;
-            d.delta_capture(&w.ys[k], r, x, old, &pos, tb.alpha(t), w.sets, &mut hi[0]);
-        }
+        d.delta_capture(
+            &w.ys[k],
+            r,
+            x,
+            old,
+            &pos,
+            tb.alpha(t),
+            w.sets,
+            &mut w.deltas[k + 1],
+        );
         if t == w.b {
             w.candidates += 1;
             let change = acc + w.deltas[k + 1].dot(tb.backward(t), n, w.sets);
@@ -1080,12 +1085,8 @@ fn sparse_dfs(d: &mut Dense, tb: &Tables, w: &mut SparseWindow, k: usize, acc: f
                 w.best_walk = w.walk.clone();
             }
         } else {
-            let here = if t < tm {
-                w.deltas[k + 1].sum(n, w.sets)
-            } else {
-                0.0
-            };
-            // the next level reads deltas[k + 1]
+            // t < b <= t_max; the next level reads deltas[k + 1]
+            let here = w.deltas[k + 1].sum(n, w.sets);
             sparse_dfs(d, tb, w, k + 1, acc + here);
         }
     }

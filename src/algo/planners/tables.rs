@@ -11,13 +11,20 @@
 //! table is recomputed only when it is read, and only as far as it is read
 //! ([`Tables::ready`], [`Tables::settle`]); every entry is computed by the
 //! same operations from the same paths as the eager recomputation did, so
-//! the entries are the same bits. The journal ([`Tables::begin`],
+//! the entries are the same bits. Where mass cannot cross between the
+//! alive sets that contain a changed robot and the others
+//! ([`Dense::rows_for`]), a stale row is recomputed in those sets only:
+//! the others do not depend on that robot's nodes, and keep their bits.
+//! The journal ([`Tables::begin`],
 //! [`Tables::rollback`], [`Tables::commit`]) saves each row before it is
 //! first overwritten, so undoing a rejected kick costs what the kick
 //! touched, not a copy of every table.
 
 use super::dense::{at_t, Dense};
 use crate::graph::NodeId;
+
+/// Every robot's bit (a row never computed).
+const ALL: u32 = u32::MAX;
 
 /// Forward vectors, backward covectors and prefix sums of one joint plan.
 pub struct Tables {
@@ -36,6 +43,10 @@ pub struct Tables {
     fwd_ok: usize,
     /// `back` is up to date at `t >= back_ok`.
     back_ok: usize,
+    /// Per stale row (`t >= fwd_ok`, `t < back_ok`), the robots whose
+    /// nodes changed since it was computed (a bit mask; all at first).
+    fwd_changed: Vec<u32>,
+    back_changed: Vec<u32>,
     journal: Option<Journal>,
     /// Spare rows (recycled by the journal).
     pool: Vec<Vec<f64>>,
@@ -49,6 +60,8 @@ struct Journal {
     fwd_ok: usize,
     back_ok: usize,
     prefix: Vec<f64>,
+    fwd_changed: Vec<u32>,
+    back_changed: Vec<u32>,
     /// Rows already saved (a forward row with its pre-capture row).
     fwd_saved: Vec<bool>,
     back_saved: Vec<bool>,
@@ -63,10 +76,12 @@ enum Row {
     Back,
 }
 
-/// Puts a spare row (from `pool`, or a new one) in `row`'s place and
-/// returns what was there.
+/// Puts a copy of `row` (in a spare from `pool`, or a new one) in its
+/// place and returns the original: a row recomputed in some alive sets
+/// keeps the others' entries.
 fn spare_swap(row: &mut Vec<f64>, pool: &mut Vec<Vec<f64>>) -> Vec<f64> {
     let mut spare = pool.pop().unwrap_or_else(|| vec![0.0; row.len()]);
+    spare.copy_from_slice(row);
     std::mem::swap(row, &mut spare);
     spare
 }
@@ -99,6 +114,8 @@ impl Tables {
             },
             fwd_ok: 1,
             back_ok: tm + 1,
+            fwd_changed: vec![ALL; tm + 1],
+            back_changed: vec![ALL; tm + 1],
             journal: None,
             pool: Vec::new(),
             buf: vec![0.0; len],
@@ -147,7 +164,8 @@ impl Tables {
             if !self.alpha.is_empty() {
                 d.alpha_out = Some(std::mem::take(&mut self.alpha[t]));
             }
-            d.step(t as u32, &prev, &pos, &mut self.buf, &mut hi[0]);
+            let rows = d.rows_for(std::mem::take(&mut self.fwd_changed[t]));
+            d.step_in(t as u32, &prev, &pos, &mut self.buf, &mut hi[0], rows);
             if let Some(a) = d.alpha_out.take() {
                 self.alpha[t] = a;
             }
@@ -175,11 +193,25 @@ impl Tables {
             at_t(&self.paths, t, &mut prev);
             at_t(&self.paths, t + 1, &mut pos);
             self.buf.copy_from_slice(&self.back[t + 1]);
-            d.step_back((t + 1) as u32, &prev, &pos, &mut self.buf, &mut self.buf2);
-            for x in self.buf2.iter_mut() {
-                *x += 1.0;
+            let rows = d.rows_for(std::mem::take(&mut self.back_changed[t]));
+            d.step_back_in(
+                (t + 1) as u32,
+                &prev,
+                &pos,
+                &mut self.buf,
+                &mut self.buf2,
+                rows,
+            );
+            let n = d.n;
+            for a in (0..d.ns).filter(|&a| rows.is_none_or(|m| a as u32 & m != 0)) {
+                let (dst, src) = (
+                    &mut self.back[t][a * n..(a + 1) * n],
+                    &self.buf2[a * n..(a + 1) * n],
+                );
+                for (x, &y) in dst.iter_mut().zip(src) {
+                    *x = y + 1.0;
+                }
             }
-            self.back[t].copy_from_slice(&self.buf2);
             self.back_ok = t;
         }
     }
@@ -223,6 +255,8 @@ impl Tables {
             fwd_ok: self.fwd_ok,
             back_ok: self.back_ok,
             prefix: self.prefix.clone(),
+            fwd_changed: self.fwd_changed.clone(),
+            back_changed: self.back_changed.clone(),
             fwd_saved: vec![false; tm + 1],
             back_saved: vec![false; tm + 1],
             rows: Vec::new(),
@@ -254,6 +288,8 @@ impl Tables {
         self.fwd_ok = j.fwd_ok;
         self.back_ok = j.back_ok;
         self.prefix = j.prefix;
+        self.fwd_changed = j.fwd_changed;
+        self.back_changed = j.back_changed;
     }
 
     /// Sets robot `r`'s nodes at steps `a..=b` (`a >= 1`); the tables they
@@ -264,6 +300,12 @@ impl Tables {
         self.paths[r][a..=b].copy_from_slice(nodes);
         self.fwd_ok = self.fwd_ok.min(a);
         self.back_ok = self.back_ok.max((b + 1).min(tm));
+        for m in &mut self.fwd_changed[a..] {
+            *m |= 1 << r;
+        }
+        for m in &mut self.back_changed[..(b + 1).min(tm)] {
+            *m |= 1 << r;
+        }
     }
 
     /// `M_t` (up to date: [`Tables::ready`]).
