@@ -1129,7 +1129,7 @@ fn lazy_tables_equal_eager_ones_and_a_rollback_restores_every_bit() {
 #[test]
 fn a_step_restricted_to_one_robots_alive_sets_gives_their_rows_bit_for_bit() {
     use rmures::algo::planners::dense::Dense;
-    let (mut seed, mut checked) = (9500, 0);
+    let (mut seed, mut checked, mut non_local) = (9500, 0, 0);
     while checked < 100 {
         seed += 1;
         let s = random_instance(seed);
@@ -1157,31 +1157,29 @@ fn a_step_restricted_to_one_robots_alive_sets_gives_their_rows_bit_for_bit() {
             let t = 1 + pick(s.t_max as usize) as u32;
             let (mut full, mut only) = (vec![0.0; n * ns], vec![f64::NAN; n * ns]);
             d.step(t, &prev, &pos, &mut src.clone(), &mut full);
+            // the tables ask for the restriction only where the step
+            // computes one set at a time (a reactive target, the swap rule)
             let rows = d.rows_for(1 << r);
-            assert_eq!(
-                rows,
-                Some(1 << r),
-                "seed {seed}: robot {r}'s sets are closed"
-            );
-            d.step_in(t, &prev, &pos, &mut src, &mut only, rows);
+            assert_eq!(rows.is_some(), !d.local(), "seed {seed}, robot {r}");
+            d.step_in(t, &prev, &pos, &mut src, &mut only, Some(1 << r));
             for a in 0..ns {
                 for v in 0..n {
-                    // the other sets' rows are left as they were
-                    let want = if a >> r & 1 == 1 {
-                        full[a * n + v]
-                    } else {
-                        f64::NAN
-                    };
-                    assert_eq!(
-                        only[a * n + v].to_bits(),
-                        want.to_bits(),
-                        "seed {seed}, robot {r}, set {a}, node {v}"
+                    // robot r's sets as the full step has them; the others
+                    // left as they were, or (a step of every set at once)
+                    // the full step's
+                    let (got, want) = (only[v * ns + a], full[v * ns + a]);
+                    let ok = got.to_bits() == want.to_bits() || (a >> r & 1 == 0 && got.is_nan());
+                    assert!(
+                        ok,
+                        "seed {seed}, robot {r}, set {a}, node {v}: {got} vs {want}"
                     );
                 }
             }
             checked += 1;
+            non_local += usize::from(!d.local());
         }
     }
+    assert!(non_local > 10, "only {non_local} non-local steps checked");
 }
 
 /// The window search's filter at a window's last step: for every move, the

@@ -5,7 +5,13 @@
 //! stands on the start node of each robot that is out): for every alive set
 //! `A` (a bit mask over robots) the sub-probability vector
 //! `M_t(A, v) = P(target at v, not caught by t, alive set A)`, stored densely
-//! (`2^N * n` numbers per step). One step is a linear map
+//! (`2^N * n` numbers per step) and node-major (`m[v * 2^N + A]`): a node's
+//! alive sets are contiguous, so the target's moves from it act on all of
+//! them in one element-wise loop (compiled for AVX2 when the CPU has it).
+//! Each entry receives the same additions in the same order as in a
+//! set-major layout, and every total ([`Dense::total`], [`Dense::dot`]) adds
+//! set by set, node by node, as over set-major rows, so the figures keep
+//! the bits they had. One step is a linear map
 //! `M_t = L_t M_{t-1}` that depends only on the robots' nodes at `t - 1` and
 //! `t`, and `E[T] = sum_{t < t_max} |M_t|`. So the planner keeps the forward
 //! vectors `M_t` and the backward covectors `W_t` (`W_t . M_t` is the
@@ -63,6 +69,8 @@ pub struct Dense<'a> {
     succ_p: Vec<f64>,
     /// If set, [`Dense::step`] copies its pre-capture vector here.
     pub alpha_out: Option<Vec<f64>>,
+    /// `0..n`, for [`move_lanes`] over every node.
+    nodes: Vec<NodeId>,
     /// Move the target in alive set 0 too (no robot left). Off, it stays
     /// where it is: exact for `E[T]`, which does not depend on where a
     /// target nobody can catch is, and cheaper. The re-route's model of the
@@ -79,10 +87,12 @@ pub struct Dense<'a> {
 /// window search scores exactly the moves the estimate cannot rule out.
 #[derive(Default)]
 pub struct CaptureFilter {
-    /// Per alive set: the set, whether it holds `r`, its zeroed nodes
-    /// other than `r`'s (a range of `nodes`), whether `old` is among them.
-    sets: Vec<(usize, bool, (usize, usize), bool)>,
-    nodes: Vec<NodeId>,
+    /// The alive sets searched that hold `r`.
+    with_r: Vec<usize>,
+    /// Where the other robots and the sensors stand.
+    spots: Spots,
+    /// Who stands on `old` (of the others).
+    at_old: Spot,
     /// `(sum, sum of absolute values)` of the change common to every move.
     common: (f64, f64),
 }
@@ -99,28 +109,70 @@ impl CaptureFilter {
         w: &[f64],
     ) -> (f64, f64) {
         let (mut sum, mut abs) = self.common;
-        let n = w.len() / y.ns;
-        for &(a, has_r, (from, to), old_zeroed) in &self.sets {
-            if !has_r {
-                continue;
-            }
-            let base = a * n;
-            let zeroed = &self.nodes[from..to];
-            if !zeroed.contains(&x) {
+        let ns = y.ns;
+        let at_x = self.spots.at(x);
+        for &a in &self.with_r {
+            if !at_x.zeroes(a) {
                 // zeroed by `r`, and its pre-capture mass caught there
-                let v = if x != old { -alpha[base + x] } else { 0.0 };
-                let change = (v - y.get(a, x)) * w[base + x];
+                let v = if x != old { -alpha[x * ns + a] } else { 0.0 };
+                let change = (v - y.get(a, x)) * w[x * ns + a];
                 sum += change;
                 abs += change.abs();
             }
-            if x != old && !old_zeroed {
+            if x != old && !self.at_old.zeroes(a) {
                 // the mass `r` caught on `old` stays uncaught
-                let change = alpha[base + old] * w[base + old];
+                let change = alpha[old * ns + a] * w[old * ns + a];
                 sum += change;
                 abs += change.abs();
             }
         }
         (sum, abs)
+    }
+}
+
+/// Who stands on one node at one step: robots (a bit mask; the target is
+/// caught there in the alive sets holding one of them) and sensors (the
+/// robots that left one there: caught in the sets missing one of them).
+#[derive(Clone, Copy, Default)]
+struct Spot {
+    robots: u32,
+    sensors: u32,
+}
+
+impl Spot {
+    /// True if alive set `a` catches the target here.
+    #[inline]
+    fn zeroes(self, a: usize) -> bool {
+        a as u32 & self.robots != 0 || !(a as u32) & self.sensors != 0
+    }
+}
+
+/// The nodes where robots or sensors stand, each once, with who stands there.
+#[derive(Default)]
+struct Spots(Vec<(NodeId, Spot)>);
+
+impl Spots {
+    /// Who stands on `v` (nobody if it is not listed).
+    fn at(&self, v: NodeId) -> Spot {
+        self.0
+            .iter()
+            .find(|&&(u, _)| u == v)
+            .map_or(Spot::default(), |&(_, s)| s)
+    }
+    fn add(&mut self, v: NodeId, robot: u32, sensor: u32) {
+        match self.0.iter_mut().find(|(u, _)| *u == v) {
+            Some((_, s)) => {
+                s.robots |= robot;
+                s.sensors |= sensor;
+            }
+            None => self.0.push((
+                v,
+                Spot {
+                    robots: robot,
+                    sensors: sensor,
+                },
+            )),
+        }
     }
 }
 
@@ -222,19 +274,22 @@ impl SparseDelta {
     /// particular order (four sums at a time, so not one chain of
     /// dependent additions): for bounds, not for scores.
     pub fn dot_and_abs(&self, w: &[f64], n: usize, sets: &[usize]) -> (f64, f64) {
+        // every alive set of a node at once: the entries outside `sets` are zero
+        let _ = (n, sets);
+        let ns = self.ns;
         let (mut dot, mut abs) = ([0.0; 4], [0.0; 4]);
-        for &a in sets {
-            let row = &w[a * n..(a + 1) * n];
-            let mut quads = self.supp.chunks_exact(4);
-            for q in quads.by_ref() {
+        for &u in &self.supp {
+            let (x, y) = (self.node(u), &w[u * ns..(u + 1) * ns]);
+            let (mut xs, mut ys) = (x.chunks_exact(4), y.chunks_exact(4));
+            for (x4, y4) in xs.by_ref().zip(ys.by_ref()) {
                 for k in 0..4 {
-                    let p = self.get(a, q[k]) * row[q[k]];
+                    let p = x4[k] * y4[k];
                     dot[k] += p;
                     abs[k] += p.abs();
                 }
             }
-            for (k, &u) in quads.remainder().iter().enumerate() {
-                let p = self.get(a, u) * row[u];
+            for (k, (&xk, &yk)) in xs.remainder().iter().zip(ys.remainder()).enumerate() {
+                let p = xk * yk;
                 dot[k] += p;
                 abs[k] += p.abs();
             }
@@ -242,12 +297,12 @@ impl SparseDelta {
         let total = |x: [f64; 4]| (x[0] + x[1]) + (x[2] + x[3]);
         (total(dot), total(abs))
     }
-    /// `w . self` (`w` a set-major table row), in [`SparseDelta::sum`]'s order.
-    pub fn dot(&self, w: &[f64], n: usize, sets: &[usize]) -> f64 {
+    /// `w . self` (`w` a table row), in [`SparseDelta::sum`]'s order.
+    pub fn dot(&self, w: &[f64], _n: usize, sets: &[usize]) -> f64 {
         let mut acc = 0.0;
         for &a in sets {
             for &u in &self.supp {
-                acc += self.get(a, u) * w[a * n + u];
+                acc += self.get(a, u) * w[u * self.ns + a];
             }
         }
         acc
@@ -277,6 +332,33 @@ crate::nn::simd::avx2_dispatch! {
                 let v = v as usize;
                 let dst = &mut out[v * ns + lo..v * ns + hi];
                 for (o, &x) in dst.iter_mut().zip(src) {
+                    *o += x * p;
+                }
+            }
+        }
+    }
+}
+
+crate::nn::simd::avx2_dispatch! {
+    /// The backward step's target moves, every alive set's lane at once:
+    /// `out[u][a] = sum over u's moves (v, p), in order, of w[v][a] * p`
+    /// (from `-0`, as `iter().sum()`), for every node `u < n`.
+    fn gather_lanes / gather_lanes_portable(
+        n: usize,
+        succ: (&[usize], &[u32], &[f64]),
+        w: &[f64],
+        out: &mut [f64],
+        ns: usize,
+        lanes: (usize, usize),
+    ) {
+        let (start, to, prob) = succ;
+        let (lo, hi) = lanes;
+        for u in 0..n {
+            let dst = &mut out[u * ns + lo..u * ns + hi];
+            dst.iter_mut().for_each(|x| *x = -0.0);
+            for (&v, &p) in to[start[u]..start[u + 1]].iter().zip(&prob[start[u]..start[u + 1]]) {
+                let v = v as usize;
+                for (o, &x) in dst.iter_mut().zip(&w[v * ns + lo..v * ns + hi]) {
                     *o += x * p;
                 }
             }
@@ -315,6 +397,7 @@ impl<'a> Dense<'a> {
         Dense {
             alpha_out: None,
             unwatched_moves: false,
+            nodes: (0..s.num_nodes()).collect(),
             succ_start,
             succ_v,
             succ_p,
@@ -345,31 +428,61 @@ impl<'a> Dense<'a> {
 
     /// `M_0` (pre-deployment failures and capture at the start nodes).
     pub fn initial(&self, out: &mut [f64]) {
-        let n = self.n;
+        let ns = self.ns;
         out.iter_mut().for_each(|x| *x = 0.0);
-        let all = self.ns - 1;
-        out[all * n..(all + 1) * n].copy_from_slice(&self.s.target.start);
+        let all = ns - 1;
+        for (u, &p) in self.s.target.start.iter().enumerate() {
+            out[u * ns + all] = p;
+        }
         for (r, &p) in self.s.failure.predeployment.iter().enumerate() {
             if p > 0.0 {
-                split(out, n, self.ns, r, p);
+                split(out, ns, r, p);
             }
         }
         let starts = self.s.starts.clone();
         self.zero(out, &starts, None);
     }
 
+    /// The entries of a state vector summed alive set by alive set, each
+    /// over the nodes in order (as `iter().sum()` over set-major rows: the
+    /// order every committed figure was computed in).
+    pub fn total(&self, m: &[f64]) -> f64 {
+        (0..self.ns).fold(-0.0, |acc, a| self.fold_set(m, a, acc))
+    }
+
+    /// Alive set `a`'s entries of `m`, summed over the nodes in order.
+    pub fn set_total(&self, m: &[f64], a: usize) -> f64 {
+        self.fold_set(m, a, -0.0)
+    }
+
+    #[inline]
+    fn fold_set(&self, m: &[f64], a: usize, acc: f64) -> f64 {
+        m[a..].iter().step_by(self.ns).fold(acc, |x, &y| x + y)
+    }
+
+    /// `m . w` in [`Dense::total`]'s order.
+    pub fn dot(&self, m: &[f64], w: &[f64]) -> f64 {
+        let ns = self.ns;
+        let mut acc = -0.0;
+        for a in 0..ns {
+            for u in 0..self.n {
+                acc += m[u * ns + a] * w[u * ns + a];
+            }
+        }
+        acc
+    }
+
     fn zero(&self, m: &mut [f64], pos: &[NodeId], rows: Option<u32>) {
-        let n = self.n;
-        for a in (0..self.ns).filter(|&a| in_rows(rows, a)) {
-            let row = &mut m[a * n..(a + 1) * n];
+        let ns = self.ns;
+        for a in (0..ns).filter(|&a| in_rows(rows, a)) {
             if a == 0 && !self.sensors_at_start {
                 continue;
             }
             for r in 0..self.nr {
                 if a >> r & 1 == 1 {
-                    row[pos[r]] = 0.0;
+                    m[pos[r] * ns + a] = 0.0;
                 } else if self.sensors_at_start {
-                    row[self.s.starts[r]] = 0.0;
+                    m[self.s.starts[r] * ns + a] = 0.0;
                 }
             }
         }
@@ -387,11 +500,14 @@ impl<'a> Dense<'a> {
         self.step_in(t, prev, pos, src, dst, None);
     }
 
-    /// [`Dense::step`], with `rows: Some(m)` computing only the rows of the
-    /// alive sets that contain a robot of the mask `m` and leaving the
-    /// others' rows of `dst` (and of the pre-capture copy) as they are.
-    /// Exact for those sets when their mass depends on nothing outside
-    /// them ([`Dense::rows_for`]), at a fraction of the cost.
+    /// [`Dense::step`], with `rows: Some(m)` computing at least the rows of
+    /// the alive sets that contain a robot of the mask `m`; the others'
+    /// entries of `dst` (and of the pre-capture copy) are either left as
+    /// they are or recomputed from `src`. Exact for those sets when their
+    /// mass depends on nothing outside them ([`Dense::rows_for`]). Without
+    /// a reactive target or the swap rule, every set is computed at once
+    /// (one element-wise loop over a node's alive sets), so `rows` only
+    /// saves work for the others.
     pub fn step_in(
         &mut self,
         t: u32,
@@ -401,51 +517,96 @@ impl<'a> Dense<'a> {
         dst: &mut [f64],
         rows: Option<u32>,
     ) {
-        let n = self.n;
+        let ns = self.ns;
         // failures (in place on src, which the caller gives as scratch)
         for r in 0..self.nr {
             let p = self.exec[r];
             if p > 0.0 {
-                split(src, n, self.ns, r, p);
+                split(src, ns, r, p);
             }
         }
         if self.sched[t as usize] {
-            schedule_forward(src, dst, n, self.ns);
+            schedule_forward(src, dst, ns);
             src.copy_from_slice(dst);
         }
-        for a in 0..self.ns {
-            if !in_rows(rows, a) {
-                continue;
-            }
-            let (srow, drow) = (&src[a * n..(a + 1) * n], &mut dst[a * n..(a + 1) * n]);
-            drow.iter_mut().for_each(|x| *x = 0.0);
-            if a == 0 && !self.sensors_at_start && !self.unwatched_moves {
-                drow.copy_from_slice(srow);
-                continue;
-            }
-            if !self.reactive && !self.swap {
-                for (u, &mu) in srow.iter().enumerate() {
-                    if mu == 0.0 {
-                        continue;
-                    }
-                    let (lo, hi) = (self.succ_start[u], self.succ_start[u + 1]);
-                    for (&v, &p) in self.succ_v[lo..hi].iter().zip(&self.succ_p[lo..hi]) {
-                        drow[v as usize] += mu * p;
-                    }
-                }
-                continue;
-            }
-            self.load_robots(a, prev);
-            for u in 0..n {
-                let mu = srow[u];
-                if mu != 0.0 {
-                    self.for_each_uncaught_move(a, u, prev, pos, |v, p| drow[v] += mu * p);
-                }
-            }
+        self.step_moves(prev, pos, src, dst, rows);
+    }
+
+    /// [`Dense::step_in`] from a `src` it must not change: copied into
+    /// `scratch` first only if failures at `t` would change it.
+    pub fn step_from(
+        &mut self,
+        t: u32,
+        (prev, pos): (&[NodeId], &[NodeId]),
+        src: &[f64],
+        scratch: &mut [f64],
+        dst: &mut [f64],
+        rows: Option<u32>,
+    ) {
+        if self.exec.iter().any(|&p| p > 0.0) || self.sched[t as usize] {
+            scratch.copy_from_slice(src);
+            self.step_in(t, prev, pos, scratch, dst, rows);
+        } else {
+            self.step_moves(prev, pos, src, dst, rows);
         }
+    }
+
+    /// The target's moves and the capture of a step (after its failures).
+    fn step_moves(
+        &mut self,
+        prev: &[NodeId],
+        pos: &[NodeId],
+        src: &[f64],
+        dst: &mut [f64],
+        rows: Option<u32>,
+    ) {
+        let (n, ns) = (self.n, self.ns);
+        // alive set 0 (no robot left) keeps its target where it is, unless
+        // sensors watch it or the caller asks
+        let still = !self.sensors_at_start && !self.unwatched_moves;
+        let rows = if self.local() {
+            dst.iter_mut().for_each(|x| *x = 0.0);
+            let succ = (&self.succ_start[..], &self.succ_v[..], &self.succ_p[..]);
+            move_lanes(&self.nodes, succ, src, dst, ns, (usize::from(still), ns));
+            if still {
+                for u in 0..n {
+                    dst[u * ns] = src[u * ns];
+                }
+            }
+            None
+        } else {
+            for a in (0..ns).filter(|&a| in_rows(rows, a)) {
+                for u in 0..n {
+                    dst[u * ns + a] = 0.0;
+                }
+                if a == 0 && still {
+                    for u in 0..n {
+                        dst[u * ns] = src[u * ns];
+                    }
+                    continue;
+                }
+                self.load_robots(a, prev);
+                for u in 0..n {
+                    let mu = src[u * ns + a];
+                    if mu != 0.0 {
+                        self.for_each_uncaught_move(a, u, prev, pos, |v, p| {
+                            dst[v * ns + a] += mu * p
+                        });
+                    }
+                }
+            }
+            rows
+        };
         if let Some(alpha) = self.alpha_out.as_mut() {
-            for a in (0..self.ns).filter(|&a| in_rows(rows, a)) {
-                alpha[a * n..(a + 1) * n].copy_from_slice(&dst[a * n..(a + 1) * n]);
+            match rows {
+                None => alpha.copy_from_slice(dst),
+                Some(_) => {
+                    for a in (0..ns).filter(|&a| in_rows(rows, a)) {
+                        for u in 0..n {
+                            alpha[u * ns + a] = dst[u * ns + a];
+                        }
+                    }
+                }
             }
         }
         self.zero(dst, pos, rows);
@@ -465,7 +626,9 @@ impl<'a> Dense<'a> {
     /// mask with bits beyond the team's (a row never computed).
     pub fn rows_for(&self, changed: u32) -> Option<u32> {
         let team = (1u32 << self.nr) - 1;
-        (changed & !team == 0
+        // without a reactive target or the swap rule every set is computed at once
+        (!self.local()
+            && changed & !team == 0
             && (0..self.nr)
                 .filter(|&r| changed >> r & 1 == 1)
                 .all(|r| self.closed(r)))
@@ -576,46 +739,48 @@ impl<'a> Dense<'a> {
         sets: &[usize],
         out: &mut SparseDelta,
     ) {
-        let n = self.n;
+        let (n, ns) = (self.n, self.ns);
         out.copy_from(y, n, sets);
         out.touch(x);
         out.touch(old);
-        for &a in sets {
-            let base = a * n;
-            if a == 0 && !self.sensors_at_start {
-                continue;
-            }
-            let covered = |v: NodeId| self.captures(a, v, pos, Some(r));
-            for q in 0..self.nr {
-                if a >> q & 1 == 1 {
-                    *out.at(a, pos[q]) = 0.0;
-                } else if self.sensors_at_start {
-                    *out.at(a, self.s.starts[q]) = 0.0;
+        // zero every robot's and sensor's node (set by set, as the step
+        // does), then move `r`'s pre-capture mass from `old` to `x` where
+        // nobody else catches it: the same operations on every entry as
+        // one alive set at a time
+        let mut spots = Spots(Vec::with_capacity(2 * self.nr));
+        self.spots(pos, None, &mut spots);
+        for &(v, spot) in &spots.0 {
+            for &a in sets {
+                if (a != 0 || self.sensors_at_start) && spot.zeroes(a) {
+                    *out.at(a, v) = 0.0;
                 }
             }
-            if a >> r & 1 == 1 && x != old {
-                if !covered(x) {
-                    *out.at(a, x) -= alpha[base + x];
+        }
+        if x != old {
+            let (mut at_x, at_old) = (spots.at(x), spots.at(old));
+            at_x.robots &= !(1 << r);
+            for &a in sets.iter().filter(|&&a| a >> r & 1 == 1) {
+                if !at_x.zeroes(a) {
+                    *out.at(a, x) -= alpha[x * ns + a];
                 }
-                if !covered(old) {
-                    *out.at(a, old) += alpha[base + old];
+                if !at_old.zeroes(a) {
+                    *out.at(a, old) += alpha[old * ns + a];
                 }
             }
         }
     }
 
-    /// True if a robot of alive set `a` at `pos` (other than `skip`), or a
-    /// sensor left by a robot out of it, stands on `v`: the entries
-    /// [`Dense::delta_capture`] zeroes.
-    fn captures(&self, a: usize, v: NodeId, pos: &[NodeId], skip: Option<usize>) -> bool {
-        (0..self.nr).any(|q| {
-            Some(q) != skip
-                && if a >> q & 1 == 1 {
-                    pos[q] == v
-                } else {
-                    self.sensors_at_start && self.s.starts[q] == v
-                }
-        })
+    /// Where the robots at `pos` (but `skip`) and the sensors (all) stand, into `out`.
+    fn spots(&self, pos: &[NodeId], skip: Option<usize>, out: &mut Spots) {
+        out.0.clear();
+        for q in 0..self.nr {
+            if Some(q) != skip {
+                out.add(pos[q], 1 << q, 0);
+            }
+            if self.sensors_at_start {
+                out.add(self.s.starts[q], 0, 1 << q);
+            }
+        }
     }
 
     /// [`Dense::delta_capture`]'s change of `w . y` for robot `r`'s moves at
@@ -632,37 +797,20 @@ impl<'a> Dense<'a> {
         sets: &[usize],
         f: &mut CaptureFilter,
     ) {
-        let n = self.n;
-        f.sets.clear();
-        f.nodes.clear();
+        let ns = self.ns;
+        f.with_r.clear();
+        f.with_r.extend(sets.iter().filter(|&&a| a >> r & 1 == 1));
+        self.spots(pos, Some(r), &mut f.spots);
+        f.at_old = f.spots.at(old);
         f.common = (0.0, 0.0);
-        for &a in sets {
-            if a == 0 && !self.sensors_at_start {
-                continue;
-            }
-            let base = a * n;
-            let from = f.nodes.len();
-            for q in 0..self.nr {
-                let v = if a >> q & 1 == 1 {
-                    if q == r {
-                        continue;
-                    }
-                    pos[q]
-                } else if self.sensors_at_start {
-                    self.s.starts[q]
-                } else {
-                    continue;
-                };
-                if !f.nodes[from..].contains(&v) {
-                    f.nodes.push(v);
-                    let change = -y.get(a, v) * w[base + v];
+        for &(v, spot) in &f.spots.0 {
+            for &a in sets {
+                if (a != 0 || self.sensors_at_start) && spot.zeroes(a) {
+                    let change = -y.get(a, v) * w[v * ns + a];
                     f.common.0 += change;
                     f.common.1 += change.abs();
                 }
             }
-            let old_zeroed = f.nodes[from..].contains(&old);
-            f.sets
-                .push((a, a >> r & 1 == 1, (from, f.nodes.len()), old_zeroed));
         }
     }
 
@@ -725,43 +873,42 @@ impl<'a> Dense<'a> {
         out: &mut [f64],
         rows: Option<u32>,
     ) {
-        let n = self.n;
+        let (n, ns) = (self.n, self.ns);
+        let still = !self.sensors_at_start && !self.unwatched_moves;
+        let rows = if self.local() { None } else { rows };
         self.zero(w, pos, rows);
-        for a in 0..self.ns {
-            if !in_rows(rows, a) {
-                continue;
-            }
-            let (wrow, orow) = (&w[a * n..(a + 1) * n], &mut out[a * n..(a + 1) * n]);
-            if a == 0 && !self.sensors_at_start && !self.unwatched_moves {
-                orow.copy_from_slice(wrow);
-                continue;
-            }
-            if !self.reactive && !self.swap {
-                for (u, o) in orow.iter_mut().enumerate() {
-                    let (lo, hi) = (self.succ_start[u], self.succ_start[u + 1]);
-                    *o = self.succ_v[lo..hi]
-                        .iter()
-                        .zip(&self.succ_p[lo..hi])
-                        .map(|(&v, &p)| wrow[v as usize] * p)
-                        .sum();
+        if self.local() {
+            let succ = (&self.succ_start[..], &self.succ_v[..], &self.succ_p[..]);
+            gather_lanes(n, succ, w, out, ns, (usize::from(still), ns));
+            if still {
+                for u in 0..n {
+                    out[u * ns] = w[u * ns];
                 }
-                continue;
             }
-            self.load_robots(a, prev);
-            for u in 0..n {
-                let mut acc = 0.0;
-                self.for_each_uncaught_move(a, u, prev, pos, |v, p| acc += wrow[v] * p);
-                orow[u] = acc;
+        } else {
+            for a in (0..ns).filter(|&a| in_rows(rows, a)) {
+                if a == 0 && still {
+                    for u in 0..n {
+                        out[u * ns] = w[u * ns];
+                    }
+                    continue;
+                }
+                self.load_robots(a, prev);
+                for u in 0..n {
+                    let mut acc = 0.0;
+                    self.for_each_uncaught_move(a, u, prev, pos, |v, p| acc += w[v * ns + a] * p);
+                    out[u * ns + a] = acc;
+                }
             }
         }
         if self.sched[t as usize] {
             w.copy_from_slice(out);
-            schedule_back(w, out, n, self.ns);
+            schedule_back(w, out, ns);
         }
         for r in (0..self.nr).rev() {
             let p = self.exec[r];
             if p > 0.0 {
-                split_back(out, n, self.ns, r, p);
+                split_back(out, ns, r, p);
             }
         }
     }
@@ -779,74 +926,69 @@ fn swapped(a: usize, nr: usize, prev: &[NodeId], pos: &[NodeId], u: NodeId, v: N
     (0..nr).any(|r| a >> r & 1 == 1 && prev[r] == v && pos[r] == u && u != v)
 }
 
-fn split(m: &mut [f64], n: usize, ns: usize, r: usize, p: f64) {
-    for a in 0..ns {
-        if a >> r & 1 == 1 {
-            let b = a & !(1 << r);
-            let (lo, hi) = m.split_at_mut(a * n);
-            let (src, dst) = (&mut hi[..n], &mut lo[b * n..(b + 1) * n]);
-            for (x, y) in src.iter_mut().zip(dst.iter_mut()) {
-                *y += *x * p;
-                *x *= 1.0 - p;
+// Node-major state vectors (`m[u * ns + a]`): each of these acts on every
+// node's alive sets, entry by entry, with the additions each entry
+// received in the set-major layout, in the same order.
+
+fn split(m: &mut [f64], ns: usize, r: usize, p: f64) {
+    for node in m.chunks_exact_mut(ns) {
+        for a in 0..ns {
+            if a >> r & 1 == 1 {
+                let b = a & !(1 << r);
+                let x = node[a];
+                node[b] += x * p;
+                node[a] = x * (1.0 - p);
             }
         }
     }
 }
 
-fn split_back(w: &mut [f64], n: usize, ns: usize, r: usize, p: f64) {
-    for a in 0..ns {
-        if a >> r & 1 == 1 {
-            let b = a & !(1 << r);
-            let (lo, hi) = w.split_at_mut(a * n);
-            let (wa, wb) = (&mut hi[..n], &lo[b * n..(b + 1) * n]);
-            for (x, y) in wa.iter_mut().zip(wb.iter()) {
-                *x = (1.0 - p) * *x + p * *y;
+fn split_back(w: &mut [f64], ns: usize, r: usize, p: f64) {
+    for node in w.chunks_exact_mut(ns) {
+        for a in 0..ns {
+            if a >> r & 1 == 1 {
+                let b = a & !(1 << r);
+                node[a] = (1.0 - p) * node[a] + p * node[b];
             }
         }
     }
 }
 
-fn schedule_forward(src: &[f64], dst: &mut [f64], n: usize, ns: usize) {
+fn schedule_forward(src: &[f64], dst: &mut [f64], ns: usize) {
     dst.iter_mut().for_each(|x| *x = 0.0);
-    for a in 0..ns {
-        let k = (a as u64).count_ones();
-        let srow = &src[a * n..(a + 1) * n];
-        if k == 0 {
-            for (d, s) in dst[..n].iter_mut().zip(srow) {
-                *d += s;
+    for (s, d) in src.chunks_exact(ns).zip(dst.chunks_exact_mut(ns)) {
+        for a in 0..ns {
+            let k = (a as u64).count_ones();
+            if k == 0 {
+                d[0] += s[a];
+                continue;
             }
-            continue;
-        }
-        let w = 1.0 / k as f64;
-        let mut m = a;
-        while m != 0 {
-            let r = m.trailing_zeros() as usize;
-            m &= m - 1;
-            let b = a & !(1 << r);
-            for (d, s) in dst[b * n..(b + 1) * n].iter_mut().zip(srow) {
-                *d += s * w;
+            let w = 1.0 / k as f64;
+            let mut m = a;
+            while m != 0 {
+                let r = m.trailing_zeros() as usize;
+                m &= m - 1;
+                d[a & !(1 << r)] += s[a] * w;
             }
         }
     }
 }
 
-fn schedule_back(w: &[f64], out: &mut [f64], n: usize, ns: usize) {
-    for a in 0..ns {
-        let k = (a as u64).count_ones();
-        let orow = &mut out[a * n..(a + 1) * n];
-        if k == 0 {
-            orow.copy_from_slice(&w[..n]);
-            continue;
-        }
-        orow.iter_mut().for_each(|x| *x = 0.0);
-        let f = 1.0 / k as f64;
-        let mut m = a;
-        while m != 0 {
-            let r = m.trailing_zeros() as usize;
-            m &= m - 1;
-            let b = a & !(1 << r);
-            for (o, x) in orow.iter_mut().zip(&w[b * n..(b + 1) * n]) {
-                *o += x * f;
+fn schedule_back(w: &[f64], out: &mut [f64], ns: usize) {
+    for (x, o) in w.chunks_exact(ns).zip(out.chunks_exact_mut(ns)) {
+        for a in 0..ns {
+            let k = (a as u64).count_ones();
+            if k == 0 {
+                o[a] = x[0];
+                continue;
+            }
+            o[a] = 0.0;
+            let f = 1.0 / k as f64;
+            let mut m = a;
+            while m != 0 {
+                let r = m.trailing_zeros() as usize;
+                m &= m - 1;
+                o[a] += x[a & !(1 << r)] * f;
             }
         }
     }
@@ -865,14 +1007,14 @@ pub fn mean_capture_time(s: &Scenario, paths: &[Vec<NodeId>]) -> f64 {
     let mut cur = vec![0.0; d.len()];
     let mut nxt = vec![0.0; d.len()];
     d.initial(&mut cur);
-    let mut total = cur.iter().sum::<f64>();
+    let mut total = d.total(&cur);
     let (mut prev, mut pos) = (Vec::new(), Vec::new());
     for t in 1..tm {
         at_t(paths, t - 1, &mut prev);
         at_t(paths, t, &mut pos);
         d.step(t as u32, &prev, &pos, &mut cur, &mut nxt);
         std::mem::swap(&mut cur, &mut nxt);
-        total += cur.iter().sum::<f64>();
+        total += d.total(&cur);
     }
     if tm == 0 {
         return 0.0;

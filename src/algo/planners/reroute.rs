@@ -148,7 +148,7 @@ impl Others {
             }
         }
         let gain = (0..n)
-            .map(|v| (0..ns).map(|set| m[set * n + v] * w[set * n + v]).sum())
+            .map(|v| (0..ns).map(|set| m[v * ns + set] * w[v * ns + set]).sum())
             .collect();
         Step { gain, occupied }
     }
@@ -161,7 +161,7 @@ impl Others {
         let (m_prev, w) = (self.rest.forward(t - 1), self.rest.backward(t));
         let moved: f64 = (0..ns)
             .filter(|&set| !st.occupied[set * n + x])
-            .map(|set| m_prev[set * n + v] * p * w[set * n + x])
+            .map(|set| m_prev[v * ns + set] * p * w[x * ns + set])
             .sum();
         self.alive[t] * (st.gain[x] - moved)
     }

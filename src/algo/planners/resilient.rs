@@ -519,10 +519,9 @@ fn best_exchange(
                     pos.clear();
                     prev.extend((0..nr).map(|r| node(r, u - 1)));
                     pos.extend((0..nr).map(|r| node(r, u)));
-                    scratch.copy_from_slice(&a);
-                    d.step(u as u32, &prev, &pos, &mut scratch, &mut b);
+                    d.step_from(u as u32, (&prev, &pos), &a, &mut scratch, &mut b, None);
                     std::mem::swap(&mut a, &mut b);
-                    total += a.iter().sum::<f64>();
+                    total += d.total(&a);
                     if total >= best {
                         break;
                     }
@@ -570,7 +569,7 @@ fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize)
     // other sets' mass is the same whatever `i` does: the walks are then
     // stepped and scored on robot `i`'s sets alone (every score shifts by
     // the same amount, to rounding, far inside the 1e-12 tie margin)
-    let only = d.rows_for(1 << i);
+    let only = (d.delta_sets(i).len() < d.ns).then_some(1 << i);
     d.initial(&mut bufs[0]);
     for t in 1..=tm {
         let depth = h.min(tm + 1 - t);
@@ -629,33 +628,29 @@ fn construct_dfs(
         walk[k] = x;
         team_at(paths, t - 1, i, from, &mut prev);
         team_at(paths, t, i, x, &mut pos);
-        scratch.copy_from_slice(&bufs[k]);
         let (lo, hi) = bufs.split_at_mut(k + 1);
-        let _ = lo;
-        d.step_in(t as u32, &prev, &pos, scratch, &mut hi[0], only);
-        let n = d.n;
+        d.step_from(t as u32, (&prev, &pos), &lo[k], scratch, &mut hi[0], only);
         let here = if t >= tm {
             0.0
         } else if only.is_some() {
             (0..d.ns)
                 .filter(|&a| a >> i & 1 == 1)
-                .map(|a| hi[0][a * n..(a + 1) * n].iter().sum::<f64>())
+                .map(|a| d.set_total(&hi[0], a))
                 .fold(0.0, |x, y| x + y)
         } else {
-            hi[0].iter().sum::<f64>()
+            d.total(&hi[0])
         };
         let acc2 = acc + here;
         if k + 1 == depth {
             // terminal term: mass robot i could still reach, near its last node
             let row = g.distances_from(x);
-            let n = d.n;
+            let (n, ns) = (d.n, d.ns);
             let mut pot = 0.0;
-            for a in 0..d.ns {
-                if a >> i & 1 == 1 {
-                    for (v, &m) in hi[0][a * n..(a + 1) * n].iter().enumerate() {
-                        if m > 0.0 {
-                            pot += m * HALF_POW[(row[v] as usize).min(63)];
-                        }
+            for a in (0..ns).filter(|&a| a >> i & 1 == 1) {
+                for v in 0..n {
+                    let m = hi[0][v * ns + a];
+                    if m > 0.0 {
+                        pot += m * HALF_POW[(row[v] as usize).min(63)];
                     }
                 }
             }
@@ -1104,17 +1099,11 @@ fn window_dfs(d: &mut Dense, tb: &Tables, w: &mut Window, k: usize, acc: f64) {
         w.walk[k] = x;
         team_at(&tb.paths, t - 1, r, from, &mut prev);
         team_at(&tb.paths, t, r, x, &mut pos);
-        w.scratch.copy_from_slice(&w.bufs[k]);
         {
             let (lo, hi) = w.bufs.split_at_mut(k + 1);
-            let _ = lo;
-            d.step(t as u32, &prev, &pos, w.scratch, &mut hi[0]);
+            d.step_from(t as u32, (&prev, &pos), &lo[k], w.scratch, &mut hi[0], None);
         }
-        let here = if t < tm {
-            w.bufs[k + 1].iter().sum::<f64>()
-        } else {
-            0.0
-        };
+        let here = if t < tm { d.total(&w.bufs[k + 1]) } else { 0.0 };
         let acc2 = acc + here;
         if w.base + acc2 >= w.best {
             continue; // every later term is non-negative
@@ -1124,15 +1113,10 @@ fn window_dfs(d: &mut Dense, tb: &Tables, w: &mut Window, k: usize, acc: f64) {
             let total = if let Some(y) = target {
                 team_at(&tb.paths, t, r, x, &mut prev);
                 team_at(&tb.paths, t + 1, r, y, &mut pos);
-                w.scratch.copy_from_slice(&w.bufs[k + 1]);
                 let (lo, hi) = w.bufs.split_at_mut(k + 2);
-                let _ = lo;
-                d.step((t + 1) as u32, &prev, &pos, w.scratch, &mut hi[0]);
-                let dot: f64 = hi[0]
-                    .iter()
-                    .zip(tb.backward(t + 1))
-                    .map(|(a, b)| a * b)
-                    .sum();
+                let (moves, scratch) = ((&prev[..], &pos[..]), &mut w.scratch[..]);
+                d.step_from((t + 1) as u32, moves, &lo[k + 1], scratch, &mut hi[0], None);
+                let dot = d.dot(&hi[0], tb.backward(t + 1));
                 w.base + acc2 + dot
             } else {
                 w.base + acc2

@@ -122,11 +122,7 @@ impl Tables {
             buf2: vec![0.0; len],
         };
         d.initial(&mut t.fwd[0]);
-        t.prefix[0] = if tm > 0 {
-            t.fwd[0].iter().sum::<f64>()
-        } else {
-            0.0
-        };
+        t.prefix[0] = if tm > 0 { d.total(&t.fwd[0]) } else { 0.0 };
         t.ready(d, tm, 0);
         t
     }
@@ -159,21 +155,17 @@ impl Tables {
             self.save_forward(t);
             at_t(&self.paths, t - 1, &mut prev);
             at_t(&self.paths, t, &mut pos);
-            self.buf.copy_from_slice(&self.fwd[t - 1]);
-            let (_, hi) = self.fwd.split_at_mut(t);
+            let (lo, hi) = self.fwd.split_at_mut(t);
             if !self.alpha.is_empty() {
                 d.alpha_out = Some(std::mem::take(&mut self.alpha[t]));
             }
             let rows = d.rows_for(std::mem::take(&mut self.fwd_changed[t]));
-            d.step_in(t as u32, &prev, &pos, &mut self.buf, &mut hi[0], rows);
+            let moves = (&prev[..], &pos[..]);
+            d.step_from(t as u32, moves, &lo[t - 1], &mut self.buf, &mut hi[0], rows);
             if let Some(a) = d.alpha_out.take() {
                 self.alpha[t] = a;
             }
-            let here = if t < tm {
-                self.fwd[t].iter().sum::<f64>()
-            } else {
-                0.0
-            };
+            let here = if t < tm { d.total(&self.fwd[t]) } else { 0.0 };
             self.prefix[t] = self.prefix[t - 1] + here;
             self.fwd_ok = t + 1;
         }
@@ -202,14 +194,11 @@ impl Tables {
                 &mut self.buf2,
                 rows,
             );
-            let n = d.n;
-            for a in (0..d.ns).filter(|&a| rows.is_none_or(|m| a as u32 & m != 0)) {
-                let (dst, src) = (
-                    &mut self.back[t][a * n..(a + 1) * n],
-                    &self.buf2[a * n..(a + 1) * n],
-                );
-                for (x, &y) in dst.iter_mut().zip(src) {
-                    *x = y + 1.0;
+            let ns = d.ns;
+            let (dst, src) = (&mut self.back[t], &self.buf2);
+            for (x, y) in dst.chunks_exact_mut(ns).zip(src.chunks_exact(ns)) {
+                for a in (0..ns).filter(|&a| rows.is_none_or(|m| a as u32 & m != 0)) {
+                    x[a] = y[a] + 1.0;
                 }
             }
             self.back_ok = t;
