@@ -62,6 +62,8 @@ pub struct Dense<'a> {
     sensors_at_start: bool,
     reactive: bool,
     robots: Vec<NodeId>,
+    /// One alive set's row, contiguous (the reactive and swap steps work set by set).
+    row: Vec<f64>,
     choices: Vec<NodeId>,
     // successor table of a non-reactive motion (CSR)
     succ_start: Vec<usize>,
@@ -276,26 +278,9 @@ impl SparseDelta {
     pub fn dot_and_abs(&self, w: &[f64], n: usize, sets: &[usize]) -> (f64, f64) {
         // every alive set of a node at once: the entries outside `sets` are zero
         let _ = (n, sets);
-        let ns = self.ns;
-        let (mut dot, mut abs) = ([0.0; 4], [0.0; 4]);
-        for &u in &self.supp {
-            let (x, y) = (self.node(u), &w[u * ns..(u + 1) * ns]);
-            let (mut xs, mut ys) = (x.chunks_exact(4), y.chunks_exact(4));
-            for (x4, y4) in xs.by_ref().zip(ys.by_ref()) {
-                for k in 0..4 {
-                    let p = x4[k] * y4[k];
-                    dot[k] += p;
-                    abs[k] += p.abs();
-                }
-            }
-            for (k, (&xk, &yk)) in xs.remainder().iter().zip(ys.remainder()).enumerate() {
-                let p = xk * yk;
-                dot[k] += p;
-                abs[k] += p.abs();
-            }
-        }
-        let total = |x: [f64; 4]| (x[0] + x[1]) + (x[2] + x[3]);
-        (total(dot), total(abs))
+        let mut out = (0.0, 0.0);
+        dot_and_abs_lanes(&self.supp, &self.data, w, self.ns, &mut out);
+        out
     }
     /// `w . self` (`w` a table row), in [`SparseDelta::sum`]'s order.
     pub fn dot(&self, w: &[f64], _n: usize, sets: &[usize]) -> f64 {
@@ -336,6 +321,38 @@ crate::nn::simd::avx2_dispatch! {
                 }
             }
         }
+    }
+}
+
+crate::nn::simd::avx2_dispatch! {
+    /// `(x . w, sum of |x_i w_i|)` over the nodes `supp` of two node-major
+    /// vectors, four sums at a time ([`SparseDelta::dot_and_abs`]).
+    fn dot_and_abs_lanes / dot_and_abs_lanes_portable(
+        supp: &[NodeId],
+        x: &[f64],
+        w: &[f64],
+        ns: usize,
+        out: &mut (f64, f64),
+    ) {
+        let (mut dot, mut abs) = ([0.0; 4], [0.0; 4]);
+        for &u in supp {
+            let (x, y) = (&x[u * ns..(u + 1) * ns], &w[u * ns..(u + 1) * ns]);
+            let (mut xs, mut ys) = (x.chunks_exact(4), y.chunks_exact(4));
+            for (x4, y4) in xs.by_ref().zip(ys.by_ref()) {
+                for k in 0..4 {
+                    let p = x4[k] * y4[k];
+                    dot[k] += p;
+                    abs[k] += p.abs();
+                }
+            }
+            for (k, (&xk, &yk)) in xs.remainder().iter().zip(ys.remainder()).enumerate() {
+                let p = xk * yk;
+                dot[k] += p;
+                abs[k] += p.abs();
+            }
+        }
+        let total = |x: [f64; 4]| (x[0] + x[1]) + (x[2] + x[3]);
+        *out = (total(dot), total(abs));
     }
 }
 
@@ -412,6 +429,7 @@ impl<'a> Dense<'a> {
             sensors_at_start: s.failure.sensors() && !s.failure.has_in_execution(),
             reactive: s.target.motion.is_reactive(),
             robots: Vec::with_capacity(nr),
+            row: vec![0.0; s.num_nodes()],
             choices: Vec::new(),
         }
     }
@@ -457,7 +475,11 @@ impl<'a> Dense<'a> {
 
     #[inline]
     fn fold_set(&self, m: &[f64], a: usize, acc: f64) -> f64 {
-        m[a..].iter().step_by(self.ns).fold(acc, |x, &y| x + y)
+        let (ns, mut acc) = (self.ns, acc);
+        for node in m.chunks_exact(ns) {
+            acc += node[a];
+        }
+        acc
     }
 
     /// `m . w` in [`Dense::total`]'s order.
@@ -575,26 +597,29 @@ impl<'a> Dense<'a> {
             }
             None
         } else {
+            let mut row = std::mem::take(&mut self.row);
             for a in (0..ns).filter(|&a| in_rows(rows, a)) {
-                for u in 0..n {
-                    dst[u * ns + a] = 0.0;
-                }
                 if a == 0 && still {
                     for u in 0..n {
                         dst[u * ns] = src[u * ns];
                     }
                     continue;
                 }
+                // set by set into a contiguous row (the same additions in
+                // the same order), then into its lane
+                row.iter_mut().for_each(|x| *x = 0.0);
                 self.load_robots(a, prev);
                 for u in 0..n {
                     let mu = src[u * ns + a];
                     if mu != 0.0 {
-                        self.for_each_uncaught_move(a, u, prev, pos, |v, p| {
-                            dst[v * ns + a] += mu * p
-                        });
+                        self.for_each_uncaught_move(a, u, prev, pos, |v, p| row[v] += mu * p);
                     }
                 }
+                for (u, &x) in row.iter().enumerate() {
+                    dst[u * ns + a] = x;
+                }
             }
+            self.row = row;
             rows
         };
         if let Some(alpha) = self.alpha_out.as_mut() {
@@ -893,12 +918,18 @@ impl<'a> Dense<'a> {
                     }
                     continue;
                 }
+                // the set's lane as a contiguous row first
+                let mut row = std::mem::take(&mut self.row);
+                for (v, x) in row.iter_mut().enumerate() {
+                    *x = w[v * ns + a];
+                }
                 self.load_robots(a, prev);
                 for u in 0..n {
                     let mut acc = 0.0;
-                    self.for_each_uncaught_move(a, u, prev, pos, |v, p| acc += w[v * ns + a] * p);
+                    self.for_each_uncaught_move(a, u, prev, pos, |v, p| acc += row[v] * p);
                     out[u * ns + a] = acc;
                 }
+                self.row = row;
             }
         }
         if self.sched[t as usize] {
