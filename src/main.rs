@@ -256,8 +256,8 @@ enum Command {
         threads: Option<usize>,
         /// Team sizes of `--what planners`' scale cells (MUSEUM up to 8,
         /// the 10x10 grid up to 15, a 20x20 grid beyond; 64 takes minutes
-        /// per planner); empty for none.
-        #[arg(long, value_delimiter = ',', default_value = "5,15")]
+        /// per planner); the flag with no value for none.
+        #[arg(long, value_delimiter = ',', num_args = 0.., default_value = "5,15")]
         planner_sizes: Vec<usize>,
     },
 }

@@ -294,6 +294,27 @@ impl SparseDelta {
     }
 }
 
+/// A non-reactive target's moves by node (CSR): node `u`'s destinations
+/// and probabilities at `start[u]..start[u + 1]`, in their given order.
+#[derive(Clone, Copy)]
+struct Moves<'a> {
+    start: &'a [usize],
+    to: &'a [u32],
+    prob: &'a [f64],
+}
+
+impl<'a> Moves<'a> {
+    /// Node `u`'s moves `(v, p)`, in order.
+    #[inline(always)]
+    fn from(self, u: NodeId) -> impl Iterator<Item = (NodeId, f64)> + 'a {
+        let r = self.start[u]..self.start[u + 1];
+        self.to[r.clone()]
+            .iter()
+            .map(|&v| v as NodeId)
+            .zip(self.prob[r].iter().copied())
+    }
+}
+
 crate::nn::simd::avx2_dispatch! {
     /// The target's moves from the support of `delta` into `out`, every
     /// alive set's lane at once (`lanes`: the range of alive sets moved):
@@ -303,18 +324,16 @@ crate::nn::simd::avx2_dispatch! {
     /// entry adds `+-0`, which leaves the sums' bits (never `-0`).
     fn move_lanes / move_lanes_portable(
         supp: &[NodeId],
-        succ: (&[usize], &[u32], &[f64]),
+        succ: Moves<'_>,
         delta: &[f64],
         out: &mut [f64],
         ns: usize,
         lanes: (usize, usize),
     ) {
-        let (start, to, prob) = succ;
         let (lo, hi) = lanes;
         for &u in supp {
             let src = &delta[u * ns + lo..u * ns + hi];
-            for (&v, &p) in to[start[u]..start[u + 1]].iter().zip(&prob[start[u]..start[u + 1]]) {
-                let v = v as usize;
+            for (v, p) in succ.from(u) {
                 let dst = &mut out[v * ns + lo..v * ns + hi];
                 for (o, &x) in dst.iter_mut().zip(src) {
                     *o += x * p;
@@ -362,19 +381,17 @@ crate::nn::simd::avx2_dispatch! {
     /// (from `-0`, as `iter().sum()`), for every node `u < n`.
     fn gather_lanes / gather_lanes_portable(
         n: usize,
-        succ: (&[usize], &[u32], &[f64]),
+        succ: Moves<'_>,
         w: &[f64],
         out: &mut [f64],
         ns: usize,
         lanes: (usize, usize),
     ) {
-        let (start, to, prob) = succ;
         let (lo, hi) = lanes;
         for u in 0..n {
             let dst = &mut out[u * ns + lo..u * ns + hi];
             dst.iter_mut().for_each(|x| *x = -0.0);
-            for (&v, &p) in to[start[u]..start[u + 1]].iter().zip(&prob[start[u]..start[u + 1]]) {
-                let v = v as usize;
+            for (v, p) in succ.from(u) {
                 for (o, &x) in dst.iter_mut().zip(&w[v * ns + lo..v * ns + hi]) {
                     *o += x * p;
                 }
@@ -431,6 +448,14 @@ impl<'a> Dense<'a> {
             robots: Vec::with_capacity(nr),
             row: vec![0.0; s.num_nodes()],
             choices: Vec::new(),
+        }
+    }
+
+    fn moves(&self) -> Moves<'_> {
+        Moves {
+            start: &self.succ_start,
+            to: &self.succ_v,
+            prob: &self.succ_p,
         }
     }
 
@@ -588,7 +613,7 @@ impl<'a> Dense<'a> {
         let still = !self.sensors_at_start && !self.unwatched_moves;
         let rows = if self.local() {
             dst.iter_mut().for_each(|x| *x = 0.0);
-            let succ = (&self.succ_start[..], &self.succ_v[..], &self.succ_p[..]);
+            let succ = self.moves();
             move_lanes(&self.nodes, succ, src, dst, ns, (usize::from(still), ns));
             if still {
                 for u in 0..n {
@@ -726,15 +751,14 @@ impl<'a> Dense<'a> {
         }
         out.clear_support();
         for &u in &delta.supp {
-            let (lo, hi) = (self.succ_start[u], self.succ_start[u + 1]);
-            for &v in &self.succ_v[lo..hi] {
-                out.touch(v as usize);
+            for (v, _) in self.moves().from(u) {
+                out.touch(v);
             }
         }
         // alive set 0 (no robot left) keeps its target where it is, unless
         // sensors watch it; the other sets' entries outside `sets` are zero
         let still = !self.sensors_at_start && sets.first() == Some(&0);
-        let succ = (&self.succ_start[..], &self.succ_v[..], &self.succ_p[..]);
+        let succ = self.moves();
         move_lanes(
             &delta.supp,
             succ,
@@ -903,7 +927,7 @@ impl<'a> Dense<'a> {
         let rows = if self.local() { None } else { rows };
         self.zero(w, pos, rows);
         if self.local() {
-            let succ = (&self.succ_start[..], &self.succ_v[..], &self.succ_p[..]);
+            let succ = self.moves();
             gather_lanes(n, succ, w, out, ns, (usize::from(still), ns));
             if still {
                 for u in 0..n {
