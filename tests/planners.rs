@@ -942,10 +942,10 @@ fn sparse_window_scores_are_exact_and_the_alive_set_restriction_changes_no_bit()
                 let old = paths[r][t];
                 d.delta_capture(&y, r, pos[r], old, &pos, tb.alpha(t), sets, &mut next);
                 if t == b {
-                    return acc + next.dot(tb.backward(t), n, sets);
+                    return acc + next.dot(tb.backward(t), sets);
                 }
                 if t < tm {
-                    acc += next.sum(n, sets);
+                    acc += next.sum(sets);
                 }
                 std::mem::swap(&mut delta, &mut next);
             }
@@ -1232,7 +1232,7 @@ fn the_last_steps_capture_filter_is_within_its_rounding_bound_of_the_exact_score
                 &mut next,
             );
             if t < tm {
-                acc += next.sum(n, &sets);
+                acc += next.sum(&sets);
             }
             std::mem::swap(&mut delta, &mut next);
         }
@@ -1241,7 +1241,7 @@ fn the_last_steps_capture_filter_is_within_its_rounding_bound_of_the_exact_score
         let wb = tb.backward(b);
         let mut filter = rmures::algo::planners::dense::CaptureFilter::default();
         d.capture_filter(&y, r, old, &pos, wb, &sets, &mut filter);
-        let (dot, abs) = y.dot_and_abs(wb, n, &sets);
+        let (dot, abs) = y.dot_and_abs(wb);
         let terms = (sets.len() * (y.supp.len() + 2)) as f64;
         let from = if b == a {
             paths[r][a - 1]
@@ -1252,7 +1252,7 @@ fn the_last_steps_capture_filter_is_within_its_rounding_bound_of_the_exact_score
             let x = x as NodeId;
             pos[r] = x;
             d.delta_capture(&y, r, x, old, &pos, tb.alpha(b), &sets, &mut next);
-            let exact = acc + next.dot(wb, n, &sets);
+            let exact = acc + next.dot(wb, &sets);
             let (change, change_abs) = filter.change(&y, (x, old), tb.alpha(b), wb);
             let estimate = acc + dot + change;
             let bound = (2.0 * terms + 8.0) * f64::EPSILON * (acc.abs() + abs + change_abs)

@@ -149,41 +149,54 @@ impl Spot {
     }
 }
 
-/// The nodes where robots or sensors stand, each once, with who stands there.
-#[derive(Default)]
-struct Spots(Vec<(NodeId, Spot)>);
+/// The nodes where robots or sensors stand, each once, with who stands
+/// there (on the stack: one per move of the window search).
+struct Spots {
+    list: [(NodeId, Spot); 2 * MAX_DENSE_ROBOTS],
+    len: usize,
+}
+
+impl Default for Spots {
+    fn default() -> Self {
+        Spots {
+            list: [(0, Spot::default()); 2 * MAX_DENSE_ROBOTS],
+            len: 0,
+        }
+    }
+}
 
 impl Spots {
+    fn iter(&self) -> impl Iterator<Item = &(NodeId, Spot)> {
+        self.list[..self.len].iter()
+    }
     /// Who stands on `v` (nobody if it is not listed).
     fn at(&self, v: NodeId) -> Spot {
-        self.0
-            .iter()
+        self.iter()
             .find(|&&(u, _)| u == v)
             .map_or(Spot::default(), |&(_, s)| s)
     }
     fn add(&mut self, v: NodeId, robot: u32, sensor: u32) {
-        match self.0.iter_mut().find(|(u, _)| *u == v) {
-            Some((_, s)) => {
-                s.robots |= robot;
-                s.sensors |= sensor;
-            }
-            None => self.0.push((
-                v,
-                Spot {
-                    robots: robot,
-                    sensors: sensor,
-                },
-            )),
+        let list = &mut self.list[..self.len];
+        if let Some((_, s)) = list.iter_mut().find(|(u, _)| *u == v) {
+            s.robots |= robot;
+            s.sensors |= sensor;
+            return;
         }
+        let spot = Spot {
+            robots: robot,
+            sensors: sensor,
+        };
+        self.list[self.len] = (v, spot);
+        self.len += 1;
     }
 }
 
 /// A difference of two state vectors, with the nodes where it may be non-zero.
 ///
-/// Stored node-major (`data[u * ns + a]`, unlike the tables' set-major
-/// rows): the target's moves from a node act on all of its alive sets at
-/// once, as one element-wise loop over `ns` contiguous numbers, and each
-/// entry still receives the same additions in the same order.
+/// Stored node-major (`data[u * ns + a]`, as the tables' rows): the
+/// target's moves from a node act on all of its alive sets at once, as one
+/// element-wise loop over `ns` contiguous numbers, and each entry still
+/// receives the same additions in the same order.
 #[derive(Clone)]
 pub struct SparseDelta {
     /// `n * ns` numbers, zero off `supp` (and off the alive sets searched).
@@ -219,15 +232,8 @@ impl SparseDelta {
     fn node(&self, u: NodeId) -> &[f64] {
         &self.data[u * self.ns..(u + 1) * self.ns]
     }
-    /// Back to zero (entries outside `sets` are zero already).
-    pub fn clear(&mut self, _n: usize, _sets: &[usize]) {
-        self.clear_support();
-    }
-    /// Back to zero in every alive set (after a search over other sets).
-    pub fn clear_all(&mut self, _n: usize, _ns: usize) {
-        self.clear_support();
-    }
-    fn clear_support(&mut self) {
+    /// Back to zero (the support's nodes, every alive set).
+    pub fn clear(&mut self) {
         let ns = self.ns;
         for &u in &self.supp {
             self.data[u * ns..(u + 1) * ns].fill(0.0);
@@ -243,7 +249,7 @@ impl SparseDelta {
         }
     }
     /// A copy of `o`.
-    pub fn copy_from(&mut self, o: &SparseDelta, _n: usize, _sets: &[usize]) {
+    pub fn copy_from(&mut self, o: &SparseDelta) {
         // clear only what `o` does not overwrite (the window search copies
         // the same `o` again and again into a `self` that differs from it
         // at a node or two); the support ends in `o`'s order, as after a
@@ -263,7 +269,7 @@ impl SparseDelta {
         self.supp.extend_from_slice(&o.supp);
     }
     /// Sum of every entry (alive set by alive set, each over the support in order).
-    pub fn sum(&self, _n: usize, sets: &[usize]) -> f64 {
+    pub fn sum(&self, sets: &[usize]) -> f64 {
         let mut acc = 0.0;
         for &a in sets {
             for &u in &self.supp {
@@ -275,15 +281,15 @@ impl SparseDelta {
     /// `w . self` and the sum of the products' absolute values, in no
     /// particular order (four sums at a time, so not one chain of
     /// dependent additions): for bounds, not for scores.
-    pub fn dot_and_abs(&self, w: &[f64], n: usize, sets: &[usize]) -> (f64, f64) {
-        // every alive set of a node at once: the entries outside `sets` are zero
-        let _ = (n, sets);
+    pub fn dot_and_abs(&self, w: &[f64]) -> (f64, f64) {
+        // every alive set of a node at once: the entries outside the sets
+        // searched are zero
         let mut out = (0.0, 0.0);
         dot_and_abs_lanes(&self.supp, &self.data, w, self.ns, &mut out);
         out
     }
     /// `w . self` (`w` a table row), in [`SparseDelta::sum`]'s order.
-    pub fn dot(&self, w: &[f64], _n: usize, sets: &[usize]) -> f64 {
+    pub fn dot(&self, w: &[f64], sets: &[usize]) -> f64 {
         let mut acc = 0.0;
         for &a in sets {
             for &u in &self.supp {
@@ -749,7 +755,7 @@ impl<'a> Dense<'a> {
                 }
             }
         }
-        out.clear_support();
+        out.clear();
         for &u in &delta.supp {
             for (v, _) in self.moves().from(u) {
                 out.touch(v);
@@ -788,17 +794,17 @@ impl<'a> Dense<'a> {
         sets: &[usize],
         out: &mut SparseDelta,
     ) {
-        let (n, ns) = (self.n, self.ns);
-        out.copy_from(y, n, sets);
+        let ns = self.ns;
+        out.copy_from(y);
         out.touch(x);
         out.touch(old);
-        // zero every robot's and sensor's node (set by set, as the step
-        // does), then move `r`'s pre-capture mass from `old` to `x` where
-        // nobody else catches it: the same operations on every entry as
-        // one alive set at a time
-        let mut spots = Spots(Vec::with_capacity(2 * self.nr));
+        // zero every robot's and sensor's node in the sets that catch the
+        // target there (zeroing twice is zeroing once), then move `r`'s
+        // pre-capture mass from `old` to `x` where nobody else catches it:
+        // the same operations on every entry as one alive set at a time
+        let mut spots = Spots::default();
         self.spots(pos, None, &mut spots);
-        for &(v, spot) in &spots.0 {
+        for &(v, spot) in spots.iter() {
             for &a in sets {
                 if (a != 0 || self.sensors_at_start) && spot.zeroes(a) {
                     *out.at(a, v) = 0.0;
@@ -821,7 +827,7 @@ impl<'a> Dense<'a> {
 
     /// Where the robots at `pos` (but `skip`) and the sensors (all) stand, into `out`.
     fn spots(&self, pos: &[NodeId], skip: Option<usize>, out: &mut Spots) {
-        out.0.clear();
+        out.len = 0;
         for q in 0..self.nr {
             if Some(q) != skip {
                 out.add(pos[q], 1 << q, 0);
@@ -852,7 +858,7 @@ impl<'a> Dense<'a> {
         self.spots(pos, Some(r), &mut f.spots);
         f.at_old = f.spots.at(old);
         f.common = (0.0, 0.0);
-        for &(v, spot) in &f.spots.0 {
+        for &(v, spot) in f.spots.iter() {
             for &a in sets {
                 if (a != 0 || self.sensors_at_start) && spot.zeroes(a) {
                     let change = -y.get(a, v) * w[v * ns + a];
@@ -985,25 +991,31 @@ fn swapped(a: usize, nr: usize, prev: &[NodeId], pos: &[NodeId], u: NodeId, v: N
 // node's alive sets, entry by entry, with the additions each entry
 // received in the set-major layout, in the same order.
 
+// Robot `r`'s failure pairs each alive set `b` without it with `a = b + 2^r`:
+// in a node's lanes, runs of `2^r` sets without `r`, each followed by
+// the same run with it (element-wise over the runs, no branch per lane).
+
 fn split(m: &mut [f64], ns: usize, r: usize, p: f64) {
+    let run = 1 << r;
     for node in m.chunks_exact_mut(ns) {
-        for a in 0..ns {
-            if a >> r & 1 == 1 {
-                let b = a & !(1 << r);
-                let x = node[a];
-                node[b] += x * p;
-                node[a] = x * (1.0 - p);
+        for pair in node.chunks_exact_mut(2 * run) {
+            let (without, with) = pair.split_at_mut(run);
+            for (y, x) in without.iter_mut().zip(with.iter_mut()) {
+                let v = *x;
+                *y += v * p;
+                *x = v * (1.0 - p);
             }
         }
     }
 }
 
 fn split_back(w: &mut [f64], ns: usize, r: usize, p: f64) {
+    let run = 1 << r;
     for node in w.chunks_exact_mut(ns) {
-        for a in 0..ns {
-            if a >> r & 1 == 1 {
-                let b = a & !(1 << r);
-                node[a] = (1.0 - p) * node[a] + p * node[b];
+        for pair in node.chunks_exact_mut(2 * run) {
+            let (without, with) = pair.split_at_mut(run);
+            for (y, x) in without.iter().zip(with.iter_mut()) {
+                *x = (1.0 - p) * *x + p * *y;
             }
         }
     }

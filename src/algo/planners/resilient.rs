@@ -567,8 +567,10 @@ fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize)
     }
     // where mass cannot leave the alive sets containing robot `i`, the
     // other sets' mass is the same whatever `i` does: the walks are then
-    // stepped and scored on robot `i`'s sets alone (every score shifts by
-    // the same amount, to rounding, far inside the 1e-12 tie margin)
+    // scored on robot `i`'s sets alone (every score shifts by the same
+    // amount, to rounding, far inside the 1e-12 tie margin), and stepped
+    // on them alone where a step works set by set (a reactive target, the
+    // swap rule; otherwise every set is moved at once anyway)
     let only = (d.delta_sets(i).len() < d.ns).then_some(1 << i);
     d.initial(&mut bufs[0]);
     for t in 1..=tm {
@@ -868,7 +870,6 @@ fn local_search_in(
     let mut ys = vec![SparseDelta::new(d.n, d.ns); max_window + 1];
     let sets: Vec<Vec<usize>> = (0..nr).map(|r| d.delta_sets(r)).collect();
     let mut filter = CaptureFilter::default();
-    let mut searched_for: Option<usize> = None;
     // "don't look" bits: a window start is re-examined only after a change
     // nearby in time (of any robot) since it was last examined
     let (lo, hi) = start.steps.unwrap_or((1, tm));
@@ -895,13 +896,6 @@ fn local_search_in(
                     }
                     let (walk, candidates) = if d.local() {
                         tb.ready(d, b, b);
-                        if searched_for != Some(r) {
-                            // the buffers hold zeros outside `sets[r]` only after this
-                            for x in deltas.iter_mut().chain(ys.iter_mut()) {
-                                x.clear_all(d.n, d.ns);
-                            }
-                            searched_for = Some(r);
-                        }
                         // every strict improvement is found (the first
                         // best walk, whatever the threshold below it) ...
                         let mut sw = SparseWindow {
@@ -917,7 +911,7 @@ fn local_search_in(
                             filter: &mut filter,
                             candidates: 0,
                         };
-                        sw.deltas[0].clear(d.n, sw.sets);
+                        sw.deltas[0].clear();
                         sparse_dfs(d, tb, &mut sw, 0, 0.0);
                         // ... and kept if it beats `-1e-10 max(E[T], 1)`;
                         // `E[T] <= t_max`, so only a change above twice the
@@ -1024,7 +1018,6 @@ fn sparse_dfs(d: &mut Dense, tb: &Tables, w: &mut SparseWindow, k: usize, acc: f
     let s = d.s;
     let tm = s.t_max as usize;
     let g = &*s.graph;
-    let n = d.n;
     let t = w.a + k;
     let r = w.r;
     let (_, _, moves) = window_moves(g, &tb.paths, r, (w.a, w.b), k, &w.walk, tm);
@@ -1043,7 +1036,7 @@ fn sparse_dfs(d: &mut Dense, tb: &Tables, w: &mut SparseWindow, k: usize, acc: f
     // the cost: most moves are worse than the plan)
     let last = (t == w.b).then(|| {
         let wb = tb.backward(t);
-        let (dot, abs) = w.ys[k].dot_and_abs(wb, n, w.sets);
+        let (dot, abs) = w.ys[k].dot_and_abs(wb);
         let terms = (w.sets.len() * (w.ys[k].supp.len() + 2)) as f64;
         d.capture_filter(&w.ys[k], r, old, &pos, wb, w.sets, w.filter);
         (dot, abs, (2.0 * terms + 8.0) * f64::EPSILON)
@@ -1074,14 +1067,14 @@ fn sparse_dfs(d: &mut Dense, tb: &Tables, w: &mut SparseWindow, k: usize, acc: f
         );
         if t == w.b {
             w.candidates += 1;
-            let change = acc + w.deltas[k + 1].dot(tb.backward(t), n, w.sets);
+            let change = acc + w.deltas[k + 1].dot(tb.backward(t), w.sets);
             if change < w.best {
                 w.best = change;
                 w.best_walk = w.walk.clone();
             }
         } else {
             // t < b <= t_max; the next level reads deltas[k + 1]
-            let here = w.deltas[k + 1].sum(n, w.sets);
+            let here = w.deltas[k + 1].sum(w.sets);
             sparse_dfs(d, tb, w, k + 1, acc + here);
         }
     }

@@ -48,6 +48,9 @@ pub struct Tables {
     fwd_changed: Vec<u32>,
     back_changed: Vec<u32>,
     journal: Option<Journal>,
+    /// Rows may be recomputed in some alive sets only ([`Dense::rows_for`]):
+    /// the journal then saves copies.
+    partial_rows: bool,
     /// Spare rows (recycled by the journal).
     pool: Vec<Vec<f64>>,
     buf: Vec<f64>,
@@ -76,12 +79,14 @@ enum Row {
     Back,
 }
 
-/// Puts a copy of `row` (in a spare from `pool`, or a new one) in its
-/// place and returns the original: a row recomputed in some alive sets
-/// keeps the others' entries.
-fn spare_swap(row: &mut Vec<f64>, pool: &mut Vec<Vec<f64>>) -> Vec<f64> {
+/// Puts a spare row (from `pool`, or a new one) in `row`'s place and
+/// returns what was there; with `copy`, the spare is a copy of it (a row
+/// recomputed in some alive sets only keeps the others' entries).
+fn spare_swap(row: &mut Vec<f64>, pool: &mut Vec<Vec<f64>>, copy: bool) -> Vec<f64> {
     let mut spare = pool.pop().unwrap_or_else(|| vec![0.0; row.len()]);
-    spare.copy_from_slice(row);
+    if copy {
+        spare.copy_from_slice(row);
+    }
     std::mem::swap(row, &mut spare);
     spare
 }
@@ -117,6 +122,7 @@ impl Tables {
             fwd_changed: vec![ALL; tm + 1],
             back_changed: vec![ALL; tm + 1],
             journal: None,
+            partial_rows: !d.local(),
             pool: Vec::new(),
             buf: vec![0.0; len],
             buf2: vec![0.0; len],
@@ -214,10 +220,10 @@ impl Tables {
         if std::mem::replace(&mut j.fwd_saved[t], true) {
             return;
         }
-        let old = spare_swap(&mut self.fwd[t], &mut self.pool);
+        let old = spare_swap(&mut self.fwd[t], &mut self.pool, self.partial_rows);
         j.rows.push((Row::Fwd, t, old));
         if !self.alpha.is_empty() {
-            let old = spare_swap(&mut self.alpha[t], &mut self.pool);
+            let old = spare_swap(&mut self.alpha[t], &mut self.pool, self.partial_rows);
             j.rows.push((Row::Alpha, t, old));
         }
     }
@@ -231,7 +237,7 @@ impl Tables {
         if std::mem::replace(&mut j.back_saved[t], true) {
             return;
         }
-        let old = spare_swap(&mut self.back[t], &mut self.pool);
+        let old = spare_swap(&mut self.back[t], &mut self.pool, self.partial_rows);
         j.rows.push((Row::Back, t, old));
     }
 
