@@ -991,32 +991,40 @@ fn swapped(a: usize, nr: usize, prev: &[NodeId], pos: &[NodeId], u: NodeId, v: N
 // node's alive sets, entry by entry, with the additions each entry
 // received in the set-major layout, in the same order.
 
-// Robot `r`'s failure pairs each alive set `b` without it with `a = b + 2^r`:
-// in a node's lanes, runs of `2^r` sets without `r`, each followed by
-// the same run with it (element-wise over the runs, no branch per lane).
+/// Robot `r`'s failure pairs each alive set `b` without it with
+/// `b + 2^r`: the `ns / 2` sets `b`, listed once per call (the same lanes
+/// at every node).
+fn without(ns: usize, r: usize, out: &mut [usize; 1 << (MAX_DENSE_ROBOTS - 1)]) -> usize {
+    let mut k = 0;
+    for b in (0..ns).filter(|&b| b >> r & 1 == 0) {
+        out[k] = b;
+        k += 1;
+    }
+    k
+}
 
 fn split(m: &mut [f64], ns: usize, r: usize, p: f64) {
-    let run = 1 << r;
+    let mut pairs = [0; 1 << (MAX_DENSE_ROBOTS - 1)];
+    let k = without(ns, r, &mut pairs);
+    let pairs = &pairs[..k];
     for node in m.chunks_exact_mut(ns) {
-        for pair in node.chunks_exact_mut(2 * run) {
-            let (without, with) = pair.split_at_mut(run);
-            for (y, x) in without.iter_mut().zip(with.iter_mut()) {
-                let v = *x;
-                *y += v * p;
-                *x = v * (1.0 - p);
-            }
+        for &b in pairs {
+            let a = b | 1 << r;
+            let x = node[a];
+            node[b] += x * p;
+            node[a] = x * (1.0 - p);
         }
     }
 }
 
 fn split_back(w: &mut [f64], ns: usize, r: usize, p: f64) {
-    let run = 1 << r;
+    let mut pairs = [0; 1 << (MAX_DENSE_ROBOTS - 1)];
+    let k = without(ns, r, &mut pairs);
+    let pairs = &pairs[..k];
     for node in w.chunks_exact_mut(ns) {
-        for pair in node.chunks_exact_mut(2 * run) {
-            let (without, with) = pair.split_at_mut(run);
-            for (y, x) in without.iter().zip(with.iter_mut()) {
-                *x = (1.0 - p) * *x + p * *y;
-            }
+        for &b in pairs {
+            let a = b | 1 << r;
+            node[a] = (1.0 - p) * node[a] + p * node[b];
         }
     }
 }
