@@ -941,6 +941,7 @@ impl<'a> Dense<'a> {
                 }
             }
         } else {
+            let mut row = std::mem::take(&mut self.row);
             for a in (0..ns).filter(|&a| in_rows(rows, a)) {
                 if a == 0 && still {
                     for u in 0..n {
@@ -949,7 +950,6 @@ impl<'a> Dense<'a> {
                     continue;
                 }
                 // the set's lane as a contiguous row first
-                let mut row = std::mem::take(&mut self.row);
                 for (v, x) in row.iter_mut().enumerate() {
                     *x = w[v * ns + a];
                 }
@@ -959,8 +959,8 @@ impl<'a> Dense<'a> {
                     self.for_each_uncaught_move(a, u, prev, pos, |v, p| acc += row[v] * p);
                     out[u * ns + a] = acc;
                 }
-                self.row = row;
             }
+            self.row = row;
         }
         if self.sched[t as usize] {
             w.copy_from_slice(out);
@@ -977,7 +977,7 @@ impl<'a> Dense<'a> {
 
 /// True if alive set `a` is among `rows` ([`Dense::step_in`]).
 #[inline]
-fn in_rows(rows: Option<u32>, a: usize) -> bool {
+pub(super) fn in_rows(rows: Option<u32>, a: usize) -> bool {
     rows.is_none_or(|m| a as u32 & m != 0)
 }
 

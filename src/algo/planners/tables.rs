@@ -20,7 +20,7 @@
 //! first overwritten, so undoing a rejected kick costs what the kick
 //! touched, not a copy of every table.
 
-use super::dense::{at_t, Dense};
+use super::dense::{at_t, in_rows, Dense};
 use crate::graph::NodeId;
 
 /// Every robot's bit (a row never computed).
@@ -203,7 +203,7 @@ impl Tables {
             let ns = d.ns;
             let (dst, src) = (&mut self.back[t], &self.buf2);
             for (x, y) in dst.chunks_exact_mut(ns).zip(src.chunks_exact(ns)) {
-                for a in (0..ns).filter(|&a| rows.is_none_or(|m| a as u32 & m != 0)) {
+                for a in (0..ns).filter(|&a| in_rows(rows, a)) {
                     x[a] = y[a] + 1.0;
                 }
             }
