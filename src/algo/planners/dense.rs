@@ -991,40 +991,65 @@ fn swapped(a: usize, nr: usize, prev: &[NodeId], pos: &[NodeId], u: NodeId, v: N
 // node's alive sets, entry by entry, with the additions each entry
 // received in the set-major layout, in the same order.
 
-/// Robot `r`'s failure pairs each alive set `b` without it with
-/// `b + 2^r`: the `ns / 2` sets `b`, listed once per call (the same lanes
-/// at every node).
-fn without(ns: usize, r: usize, out: &mut [usize; 1 << (MAX_DENSE_ROBOTS - 1)]) -> usize {
-    let mut k = 0;
-    for b in (0..ns).filter(|&b| b >> r & 1 == 0) {
-        out[k] = b;
-        k += 1;
-    }
-    k
-}
+// Robot `r`'s failure pairs each alive set `b` without it with
+// `a = b + 2^r`. Bit `r` of an index into a node-major vector is bit `r` of
+// its alive set (`ns`, a power of two, is a multiple of `2^(r + 1)`), so in
+// every block of `2^(r + 1)` numbers the first half are sets `b` and the
+// second half their `a`, whatever the node: one element-wise loop over the
+// blocks does every pair.
 
-fn split(m: &mut [f64], ns: usize, r: usize, p: f64) {
-    let mut pairs = [0; 1 << (MAX_DENSE_ROBOTS - 1)];
-    let k = without(ns, r, &mut pairs);
-    let pairs = &pairs[..k];
-    for node in m.chunks_exact_mut(ns) {
-        for &b in pairs {
-            let a = b | 1 << r;
-            let x = node[a];
-            node[b] += x * p;
-            node[a] = x * (1.0 - p);
+crate::nn::simd::avx2_dispatch! {
+    /// Robot `r`'s failure at one step (probability `p`), forward: each
+    /// pair's `m[b] += m[a] p; m[a] = m[a] (1 - p)`.
+    fn split / split_portable(m: &mut [f64], ns: usize, r: usize, p: f64) {
+        debug_assert!(2 << r <= ns && m.len() % ns == 0);
+        let pair = |b: &mut f64, a: &mut f64| {
+            let x = *a;
+            *b += x * p;
+            *a = x * (1.0 - p);
+        };
+        match 1 << r {
+            1 => blocks::<1>(m, pair),
+            2 => blocks::<2>(m, pair),
+            4 => blocks::<4>(m, pair),
+            l => runs(m, l, pair),
         }
     }
 }
 
-fn split_back(w: &mut [f64], ns: usize, r: usize, p: f64) {
-    let mut pairs = [0; 1 << (MAX_DENSE_ROBOTS - 1)];
-    let k = without(ns, r, &mut pairs);
-    let pairs = &pairs[..k];
-    for node in w.chunks_exact_mut(ns) {
-        for &b in pairs {
-            let a = b | 1 << r;
-            node[a] = (1.0 - p) * node[a] + p * node[b];
+crate::nn::simd::avx2_dispatch! {
+    /// [`split`]'s adjoint: each pair's `w[a] = (1 - p) w[a] + p w[b]`.
+    fn split_back / split_back_portable(w: &mut [f64], ns: usize, r: usize, p: f64) {
+        debug_assert!(2 << r <= ns && w.len() % ns == 0);
+        let pair = |b: &mut f64, a: &mut f64| *a = (1.0 - p) * *a + p * *b;
+        match 1 << r {
+            1 => blocks::<1>(w, pair),
+            2 => blocks::<2>(w, pair),
+            4 => blocks::<4>(w, pair),
+            l => runs(w, l, pair),
+        }
+    }
+}
+
+/// `f(b, a)` for every pair of a vector's blocks of `2 L` numbers (`L`
+/// known at compile time, so the short runs of robots 0-2 unroll).
+#[inline(always)]
+fn blocks<const L: usize>(m: &mut [f64], f: impl Fn(&mut f64, &mut f64)) {
+    for block in m.chunks_exact_mut(2 * L) {
+        let (bs, as_) = block.split_at_mut(L);
+        for (b, a) in bs.iter_mut().zip(as_) {
+            f(b, a);
+        }
+    }
+}
+
+/// [`blocks`] for runs of `l` numbers.
+#[inline(always)]
+fn runs(m: &mut [f64], l: usize, f: impl Fn(&mut f64, &mut f64)) {
+    for block in m.chunks_exact_mut(2 * l) {
+        let (bs, as_) = block.split_at_mut(l);
+        for (b, a) in bs.iter_mut().zip(as_) {
+            f(b, a);
         }
     }
 }
