@@ -312,7 +312,7 @@ struct Moves<'a> {
 impl<'a> Moves<'a> {
     /// Node `u`'s moves `(v, p)`, in order.
     #[inline(always)]
-    fn from(self, u: NodeId) -> impl Iterator<Item = (NodeId, f64)> + 'a {
+    fn leaving(self, u: NodeId) -> impl Iterator<Item = (NodeId, f64)> + 'a {
         let r = self.start[u]..self.start[u + 1];
         self.to[r.clone()]
             .iter()
@@ -339,7 +339,7 @@ crate::nn::simd::avx2_dispatch! {
         let (lo, hi) = lanes;
         for &u in supp {
             let src = &delta[u * ns + lo..u * ns + hi];
-            for (v, p) in succ.from(u) {
+            for (v, p) in succ.leaving(u) {
                 let dst = &mut out[v * ns + lo..v * ns + hi];
                 for (o, &x) in dst.iter_mut().zip(src) {
                     *o += x * p;
@@ -397,7 +397,7 @@ crate::nn::simd::avx2_dispatch! {
         for u in 0..n {
             let dst = &mut out[u * ns + lo..u * ns + hi];
             dst.iter_mut().for_each(|x| *x = -0.0);
-            for (v, p) in succ.from(u) {
+            for (v, p) in succ.leaving(u) {
                 for (o, &x) in dst.iter_mut().zip(&w[v * ns + lo..v * ns + hi]) {
                     *o += x * p;
                 }
@@ -729,8 +729,12 @@ impl<'a> Dense<'a> {
                 }
             }
         }
+        out.clear();
         if self.sched[t as usize] {
-            let mut tmp = vec![0.0; ns * delta.supp.len()];
+            // the redistribution's sums go to `out`'s (zero) numbers first,
+            // set by set over the support, then back
+            let len = delta.supp.len();
+            let tmp = &mut out.data[..ns * len];
             for a in 0..ns {
                 let k = (a as u64).count_ones();
                 for (j, &u) in delta.supp.iter().enumerate() {
@@ -744,20 +748,20 @@ impl<'a> Dense<'a> {
                     while m != 0 {
                         let r = m.trailing_zeros() as usize;
                         m &= m - 1;
-                        tmp[(a & !(1 << r)) * delta.supp.len() + j] += x * w;
+                        tmp[(a & !(1 << r)) * len + j] += x * w;
                     }
                 }
             }
             for a in 0..ns {
-                for j in 0..delta.supp.len() {
+                for j in 0..len {
                     let u = delta.supp[j];
-                    *delta.at(a, u) = tmp[a * delta.supp.len() + j];
+                    *delta.at(a, u) = tmp[a * len + j];
                 }
             }
+            tmp.fill(0.0);
         }
-        out.clear();
         for &u in &delta.supp {
-            for (v, _) in self.moves().from(u) {
+            for (v, _) in self.moves().leaving(u) {
                 out.touch(v);
             }
         }
