@@ -40,7 +40,7 @@
 
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
-use super::dense::{dense_exact_reason, CaptureFilter, Dense, SparseDelta, MAX_DENSE_ROBOTS};
+use super::dense::{at_t, dense_exact_reason, CaptureFilter, Dense, SparseDelta, MAX_DENSE_ROBOTS};
 use super::reroute;
 use super::sampled::{self, Sampled};
 use super::tables::Tables;
@@ -90,6 +90,11 @@ pub struct ResilientPlannerParams {
     /// linearised best response (`reroute`), descend around it, keep only on
     /// a strict exact gain; 0 for none.
     pub guided_kicks: usize,
+    /// Windows of two robots at once, up to this many steps, after every
+    /// other move (each pair of robots, every start, scored densely and
+    /// kept only on a strict exact gain, then a local search around it);
+    /// 0 for none.
+    pub pair_window: usize,
 }
 
 /// `resilient_planner.mode`: how plans are scored.
@@ -163,6 +168,7 @@ impl Default for ResilientPlannerParams {
             kicks: 0,
             reroutes: 0,
             guided_kicks: 0,
+            pair_window: 0,
         }
     }
 }
@@ -197,6 +203,8 @@ pub struct PlanStats {
     pub reroutes_kept: usize,
     /// Guided kicks that improved the plan.
     pub guided_kept: usize,
+    /// Two-robot windows kept.
+    pub pair_moves: usize,
 }
 
 impl Algorithm for ResilientPlanner {
@@ -210,6 +218,12 @@ impl Algorithm for ResilientPlanner {
             problems.at_least("rebuild_horizon", h as u64, 1);
         }
         problems.at_least("failure_samples", self.0.failure_samples as u64, 1);
+        problems.require(self.0.pair_window <= 3, "pair_window", || {
+            format!(
+                "must be at most 3 (a window of two robots scores every pair of their walks: about 25^steps on MUSEUM), got {}",
+                self.0.pair_window
+            )
+        });
         problems.require(self.0.failure_samples <= 1 << 16, "failure_samples", || {
             format!("must be at most 65536, got {}", self.0.failure_samples)
         });
@@ -283,6 +297,9 @@ impl Algorithm for ResilientPlanner {
         }
         if self.0.reroutes > 0 {
             extras.insert("reroutes_kept".into(), stats.reroutes_kept.into());
+        }
+        if self.0.pair_window > 0 {
+            extras.insert("pair_moves".into(), stats.pair_moves.into());
         }
         if approx {
             extras.insert("polish_evaluations".into(), stats.polish_evaluations.into());
@@ -387,6 +404,7 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
             Some(cand)
         },
     );
+    pair_descent(&mut d, &mut tables, p, &mut stats);
     tables.settle(&mut d);
     stats.planned = tables.mean_capture_time();
     let mut paths = tables.paths;
@@ -461,6 +479,69 @@ fn whole_path_rounds(
         }
     }
     kept
+}
+
+/// Windows of two robots at once (`p.pair_window` steps at most): for every
+/// pair `r1 < r2`, start `a` and length, the best combination of their
+/// walks that re-join their paths ([`window_dfs`], scored densely against
+/// the exact `E[T]`), kept on a strict gain and followed by a local search
+/// around it; sweeps until none improves (`p.max_sweeps`). A move no
+/// window of one robot can make: both robots' routes change together.
+fn pair_descent(d: &mut Dense, tb: &mut Tables, p: &ResilientPlannerParams, stats: &mut PlanStats) {
+    let (nr, tm) = (d.nr, d.s.t_max as usize);
+    if p.pair_window == 0 || nr < 2 || tm == 0 {
+        return;
+    }
+    let len = d.len();
+    let mut bufs = vec![vec![0.0; len]; p.pair_window + 2];
+    let mut scratch = vec![0.0; len];
+    let reach = p.window.max(1) + 2;
+    for _ in 0..p.max_sweeps {
+        let mut improved = false;
+        for r1 in 0..nr {
+            for r2 in r1 + 1..nr {
+                for a in 1..=tm {
+                    for l in 1..=p.pair_window.min(tm + 1 - a) {
+                        let b = a + l - 1;
+                        tb.settle(d);
+                        tb.ready(d, 0, (b + 1).min(tm));
+                        let cur = tb.mean_capture_time();
+                        let mut w = Window {
+                            robots: &[r1, r2],
+                            a,
+                            b,
+                            base: tb.prefix(a - 1),
+                            best: cur - 1e-10 * cur.max(1.0),
+                            best_walk: Vec::new(),
+                            walk: vec![0; 2 * l],
+                            bufs: &mut bufs,
+                            scratch: &mut scratch,
+                            candidates: 0,
+                        };
+                        w.bufs[0].copy_from_slice(tb.forward(a - 1));
+                        window_dfs(d, tb, &mut w, 0, 0.0);
+                        stats.candidates += w.candidates;
+                        if w.best_walk.is_empty() {
+                            continue;
+                        }
+                        let walk = std::mem::take(&mut w.best_walk);
+                        tb.apply(r1, a, &walk[..l]);
+                        tb.apply(r2, a, &walk[l..]);
+                        stats.pair_moves += 1;
+                        improved = true;
+                        let start = Start {
+                            steps: Some((a.saturating_sub(reach).max(1), (b + reach).min(tm))),
+                            robot: None,
+                        };
+                        local_search_in(d, tb, p.window.max(1), p.max_sweeps, stats, start);
+                    }
+                }
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
 }
 
 /// Robots `r1` and `r2` exchange their nodes at every step after `t`.
@@ -690,13 +771,17 @@ const HALF_POW: [f64; 64] = {
     t
 };
 
+/// A window of the dense search: the robots `robots` (one, or two at
+/// once) re-route their steps `a..=b` together.
 struct Window<'b> {
-    r: usize,
+    robots: &'b [usize],
     a: usize,
     b: usize,
     base: f64,
     best: f64,
+    /// The best walks so far, robot after robot (`b - a + 1` nodes each).
     best_walk: Vec<NodeId>,
+    /// The walks being built, laid out as `best_walk`.
     walk: Vec<NodeId>,
     bufs: &'b mut Vec<Vec<f64>>,
     scratch: &'b mut Vec<f64>,
@@ -931,7 +1016,7 @@ fn local_search_in(
                         tb.ready(d, 0, (b + 1).min(tm));
                         let cur = tb.mean_capture_time();
                         let mut w = Window {
-                            r,
+                            robots: &[r],
                             a,
                             b,
                             base: tb.prefix(a - 1),
@@ -1080,47 +1165,84 @@ fn sparse_dfs(d: &mut Dense, tb: &Tables, w: &mut SparseWindow, k: usize, acc: f
     }
 }
 
+/// The dense window search: every combination of the window's robots'
+/// moves at step `a + k` (the first robot's outermost, each robot's in
+/// [`window_moves`]' order), stepped densely from `M_{a+k-1}`, abandoned
+/// once its partial `E[T]` reaches the best (every later term is
+/// non-negative), and at the window's last step completed by one more step
+/// and the dot product with `W_{b+1}` (or nothing, when it runs to `t_max`).
 fn window_dfs(d: &mut Dense, tb: &Tables, w: &mut Window, k: usize, acc: f64) {
     let s = d.s;
     let tm = s.t_max as usize;
     let g = &*s.graph;
     let t = w.a + k;
-    let r = w.r;
-    let (from, target, moves) = window_moves(g, &tb.paths, r, (w.a, w.b), k, &w.walk, tm);
+    let l = w.b + 1 - w.a;
+    let m = w.robots.len();
+    // each robot's node before this step and its moves at it
+    let mut from = [0; 2];
+    let mut choices: [Vec<NodeId>; 2] = Default::default();
+    let mut rejoins = false;
+    for (j, &r) in w.robots.iter().enumerate() {
+        let walk = &w.walk[j * l..(j + 1) * l];
+        let (f, target, moves) = window_moves(g, &tb.paths, r, (w.a, w.b), k, walk, tm);
+        from[j] = f;
+        choices[j].extend(moves);
+        rejoins = target.is_some();
+        if choices[j].is_empty() {
+            return;
+        }
+    }
     let (mut prev, mut pos) = (Vec::with_capacity(d.nr), Vec::with_capacity(d.nr));
-    for x in moves {
-        w.walk[k] = x;
-        team_at(&tb.paths, t - 1, r, from, &mut prev);
-        team_at(&tb.paths, t, r, x, &mut pos);
+    let mut idx = [0usize; 2];
+    'combos: loop {
+        at_t(&tb.paths, t - 1, &mut prev);
+        at_t(&tb.paths, t, &mut pos);
+        for (j, &r) in w.robots.iter().enumerate() {
+            let x = choices[j][idx[j]];
+            w.walk[j * l + k] = x;
+            prev[r] = from[j];
+            pos[r] = x;
+        }
         {
             let (lo, hi) = w.bufs.split_at_mut(k + 1);
             d.step_from(t as u32, (&prev, &pos), &lo[k], w.scratch, &mut hi[0], None);
         }
         let here = if t < tm { d.total(&w.bufs[k + 1]) } else { 0.0 };
         let acc2 = acc + here;
-        if w.base + acc2 >= w.best {
-            continue; // every later term is non-negative
-        }
-        if t == w.b {
-            w.candidates += 1;
-            let total = if let Some(y) = target {
-                team_at(&tb.paths, t, r, x, &mut prev);
-                team_at(&tb.paths, t + 1, r, y, &mut pos);
-                let (lo, hi) = w.bufs.split_at_mut(k + 2);
-                let (moves, scratch) = ((&prev[..], &pos[..]), &mut w.scratch[..]);
-                d.step_from((t + 1) as u32, moves, &lo[k + 1], scratch, &mut hi[0], None);
-                let dot = d.dot(&hi[0], tb.backward(t + 1));
-                w.base + acc2 + dot
+        // every later term is non-negative: a combination already at the
+        // best is not completed
+        if w.base + acc2 < w.best {
+            if t == w.b {
+                w.candidates += 1;
+                let total = if rejoins {
+                    // the team at `t + 1` is on its paths again
+                    std::mem::swap(&mut prev, &mut pos);
+                    at_t(&tb.paths, t + 1, &mut pos);
+                    let (lo, hi) = w.bufs.split_at_mut(k + 2);
+                    let (moves, scratch) = ((&prev[..], &pos[..]), &mut w.scratch[..]);
+                    d.step_from((t + 1) as u32, moves, &lo[k + 1], scratch, &mut hi[0], None);
+                    let dot = d.dot(&hi[0], tb.backward(t + 1));
+                    w.base + acc2 + dot
+                } else {
+                    w.base + acc2
+                };
+                if total < w.best {
+                    w.best = total;
+                    w.best_walk = w.walk.clone();
+                }
             } else {
-                w.base + acc2
-            };
-            if total < w.best {
-                w.best = total;
-                w.best_walk = w.walk.clone();
+                window_dfs(d, tb, w, k + 1, acc2);
             }
-        } else {
-            window_dfs(d, tb, w, k + 1, acc2);
         }
+        // the next combination, the last robot's move fastest
+        for j in (0..m).rev() {
+            idx[j] += 1;
+            if idx[j] < choices[j].len() {
+                continue 'combos;
+            }
+            idx[j] = 0;
+        }
+        break;
     }
 }
 
