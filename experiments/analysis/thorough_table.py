@@ -14,6 +14,16 @@ many cells the thorough search improved and by how much on average, and
 whether `adaptive_planner` is ever worse than `resilient_planner`. Usage:
 
     experiments/analysis/thorough_table.py DEFAULT_T2[,DIR..] THOROUGH_T2 DEFAULT_TEAM THOROUGH_TEAM
+    experiments/analysis/thorough_table.py --per-step DEFAULT_T3[,DIR..] THOROUGH_T3
+    experiments/analysis/thorough_table.py --adaptive DEFAULT_T3 THOROUGH_ADAPTIVE THOROUGH_RESILIENT
+
+The second form compares Table III (per-step failures, keyed by `rho_exec`,
+or the authors' failure schedules, keyed by the schedule):
+`resilient_planner`'s exact RS under both searches, no floor (a policy that
+sees failures happen is not bounded by the team sizes'). The third form
+puts `adaptive_planner`'s exact RS under both searches beside the thorough
+`resilient_planner`'s and says where the closed loop is worse than the
+fixed paths (it should be nowhere: it knows more).
 
 e.g. (docs/results.md, "The thorough search"):
 
@@ -23,6 +33,7 @@ e.g. (docs/results.md, "The thorough search"):
         $P/thorough/table2_planners $P/team_size_no_failures $P/thorough/team_size_no_failures
 """
 import csv
+import json
 import sys
 from math import comb
 from pathlib import Path
@@ -46,13 +57,51 @@ def exact(row) -> float:
     return float(value)
 
 
-def table2(dirs: str):
+def failure_key(row, rho: str):
+    """The cell's failure level: `rho` as a number, or a schedule's steps."""
+    if row[rho]:
+        return float(row[rho])
+    schedule = json.loads(row["sweep"]).get("failure.in_execution", {})
+    if not isinstance(schedule, dict) or "schedule" not in schedule:
+        sys.exit(f"cell {row['cell']} of {row['graph']}: no {rho} and no schedule")
+    return tuple(schedule["schedule"])
+
+
+def table2(dirs: str, rho: str = "rho_pre"):
     out = {}
     for row in rows(dirs):
         if row["algorithm"] in PLANNERS:
-            key = (row["graph"].lower(), int(row["robots"]), float(row["rho_pre"]))
+            key = (row["graph"].lower(), int(row["robots"]), failure_key(row, rho))
             out[(key, row["algorithm"])] = exact(row)
     return out
+
+
+def per_step(argv):
+    """Table III reading 1: resilient_planner, default against thorough."""
+    if len(argv) != 2:
+        sys.exit(__doc__)
+    default, thorough = table2(argv[0], "rho_exec"), table2(argv[1], "rho_exec")
+    p = PLANNERS[0]
+    cells = sorted((key for key, q in thorough if q == p), key=lambda k: (k[0], k[1], str(k[2])))
+    print(f"| graph | N | rho or schedule | {p} default | {p} thorough | change |")
+    print("|---|---|---|---|---|---|")
+    gains = []
+    for key in cells:
+        graph, n, rho = key
+        d, t = default.get((key, p)), thorough[(key, p)]
+        change = "-" if d is None else f"{100 * (t - d) / d:+.1f} %"
+        level = f"{rho:g}" if isinstance(rho, float) else "steps " + ", ".join(map(str, rho))
+        print(f"| {graph.upper()} | {n} | {level} | {'-' if d is None else f'{d:.4f}'} | {t:.4f} | {change} |")
+        if d is not None:
+            gains.append((d - t) / d)
+    print()
+    if gains:
+        better = sum(x > 1e-12 for x in gains)
+        print(
+            f"- {p}: the thorough search is better in {better} of {len(gains)} cells, "
+            f"by {100 * sum(gains) / len(gains):.1f} % on average (at most {100 * max(gains):.1f} %, "
+            f"worse by at most {100 * max(0.0, -min(gains)):.1f} %)."
+        )
 
 
 def team(dirs: str):
@@ -68,7 +117,41 @@ def floor(opt, graph, n, rho):
         return None
 
 
+def adaptive(argv):
+    """Table III: adaptive_planner default and thorough, resilient_planner thorough."""
+    if len(argv) != 3:
+        sys.exit(__doc__)
+    default, thorough, fixed = (table2(d, "rho_exec") for d in argv)
+    a, r = PLANNERS[1], PLANNERS[0]
+    cells = sorted((key for key, q in fixed if q == r), key=lambda k: (k[0], k[1], str(k[2])))
+    print(f"| graph | N | rho or schedule | {a} default | {a} thorough | {r} thorough |")
+    print("|---|---|---|---|---|---|")
+    gains, worse = [], []
+    fmt = lambda x: "-" if x is None else f"{x:.4f}"
+    for key in cells:
+        graph, n, rho = key
+        d, t, f = default.get((key, a)), thorough.get((key, a)), fixed[(key, r)]
+        level = f"{rho:g}" if isinstance(rho, float) else "steps " + ", ".join(map(str, rho))
+        print(f"| {graph.upper()} | {n} | {level} | {fmt(d)} | {fmt(t)} | {f:.4f} |")
+        if d is not None and t is not None:
+            gains.append((d - t) / d)
+        if t is not None and t > f + 1e-12:
+            worse.append(f"{graph.upper()} N={n} {level}")
+    print()
+    if gains:
+        better = sum(x > 1e-12 for x in gains)
+        print(
+            f"- {a}: the thorough search is better in {better} of {len(gains)} cells, "
+            f"by {100 * sum(gains) / len(gains):.1f} % on average (at most {100 * max(gains):.1f} %)."
+        )
+    print(f"- {a} (thorough) is worse than {r} (thorough) in " + (", ".join(worse) if worse else "no cell") + ".")
+
+
 def main(argv):
+    if argv[:1] == ["--per-step"]:
+        return per_step(argv[1:])
+    if argv[:1] == ["--adaptive"]:
+        return adaptive(argv[1:])
     if len(argv) != 4:
         sys.exit(__doc__)
     default, thorough = table2(argv[0]), table2(argv[1])
