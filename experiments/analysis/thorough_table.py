@@ -76,13 +76,35 @@ def table2(dirs: str, rho: str = "rho_pre"):
     return out
 
 
+def level(rho) -> str:
+    """A cell's failure level as printed: the number, or the schedule's steps."""
+    return f"{rho:g}" if isinstance(rho, float) else "steps " + ", ".join(map(str, rho))
+
+
+def in_order(keys):
+    """Cells by graph, team and failure level (numbers and schedules alike)."""
+    return sorted(keys, key=lambda k: (k[0], k[1], str(k[2])))
+
+
+def gains_line(planner: str, gains, worse_too: bool = False) -> str:
+    """How often and by how much the thorough search beat the default one."""
+    better = sum(x > 1e-12 for x in gains)
+    line = (
+        f"- {planner}: the thorough search is better in {better} of {len(gains)} cells, "
+        f"by {100 * sum(gains) / len(gains):.1f} % on average (at most {100 * max(gains):.1f} %"
+    )
+    if worse_too:
+        line += f", worse by at most {100 * max(0.0, -min(gains)):.1f} %"
+    return line + ")."
+
+
 def per_step(argv):
     """Table III reading 1: resilient_planner, default against thorough."""
     if len(argv) != 2:
         sys.exit(__doc__)
     default, thorough = table2(argv[0], "rho_exec"), table2(argv[1], "rho_exec")
     p = PLANNERS[0]
-    cells = sorted((key for key, q in thorough if q == p), key=lambda k: (k[0], k[1], str(k[2])))
+    cells = in_order(key for key, q in thorough if q == p)
     print(f"| graph | N | rho or schedule | {p} default | {p} thorough | change |")
     print("|---|---|---|---|---|---|")
     gains = []
@@ -90,18 +112,12 @@ def per_step(argv):
         graph, n, rho = key
         d, t = default.get((key, p)), thorough[(key, p)]
         change = "-" if d is None else f"{100 * (t - d) / d:+.1f} %"
-        level = f"{rho:g}" if isinstance(rho, float) else "steps " + ", ".join(map(str, rho))
-        print(f"| {graph.upper()} | {n} | {level} | {'-' if d is None else f'{d:.4f}'} | {t:.4f} | {change} |")
+        print(f"| {graph.upper()} | {n} | {level(rho)} | {'-' if d is None else f'{d:.4f}'} | {t:.4f} | {change} |")
         if d is not None:
             gains.append((d - t) / d)
     print()
     if gains:
-        better = sum(x > 1e-12 for x in gains)
-        print(
-            f"- {p}: the thorough search is better in {better} of {len(gains)} cells, "
-            f"by {100 * sum(gains) / len(gains):.1f} % on average (at most {100 * max(gains):.1f} %, "
-            f"worse by at most {100 * max(0.0, -min(gains)):.1f} %)."
-        )
+        print(gains_line(p, gains, worse_too=True))
 
 
 def team(dirs: str):
@@ -123,7 +139,7 @@ def adaptive(argv):
         sys.exit(__doc__)
     default, thorough, fixed = (table2(d, "rho_exec") for d in argv)
     a, r = PLANNERS[1], PLANNERS[0]
-    cells = sorted((key for key, q in fixed if q == r), key=lambda k: (k[0], k[1], str(k[2])))
+    cells = in_order(key for key, q in fixed if q == r)
     print(f"| graph | N | rho or schedule | {a} default | {a} thorough | {r} thorough |")
     print("|---|---|---|---|---|---|")
     gains, worse = [], []
@@ -131,19 +147,14 @@ def adaptive(argv):
     for key in cells:
         graph, n, rho = key
         d, t, f = default.get((key, a)), thorough.get((key, a)), fixed[(key, r)]
-        level = f"{rho:g}" if isinstance(rho, float) else "steps " + ", ".join(map(str, rho))
-        print(f"| {graph.upper()} | {n} | {level} | {fmt(d)} | {fmt(t)} | {f:.4f} |")
+        print(f"| {graph.upper()} | {n} | {level(rho)} | {fmt(d)} | {fmt(t)} | {f:.4f} |")
         if d is not None and t is not None:
             gains.append((d - t) / d)
         if t is not None and t > f + 1e-12:
-            worse.append(f"{graph.upper()} N={n} {level}")
+            worse.append(f"{graph.upper()} N={n} {level(rho)}")
     print()
     if gains:
-        better = sum(x > 1e-12 for x in gains)
-        print(
-            f"- {a}: the thorough search is better in {better} of {len(gains)} cells, "
-            f"by {100 * sum(gains) / len(gains):.1f} % on average (at most {100 * max(gains):.1f} %)."
-        )
+        print(gains_line(a, gains))
     print(f"- {a} (thorough) is worse than {r} (thorough) in " + (", ".join(worse) if worse else "no cell") + ".")
 
 
@@ -181,11 +192,7 @@ def main(argv):
     print()
     for p, g in gains.items():
         if g:
-            better = sum(x > 1e-12 for x in g)
-            print(
-                f"- {p}: the thorough search is better in {better} of {len(g)} cells, "
-                f"by {100 * sum(g) / len(g):.1f} % on average (at most {100 * max(g):.1f} %)."
-            )
+            print(gains_line(p, g))
     print(
         "- adaptive_planner (thorough) is worse than resilient_planner (thorough) in "
         + (", ".join(f"{g} N={n} rho={r:g}" for g, n, r in adaptive_worse) if adaptive_worse else "no cell")
