@@ -265,12 +265,8 @@ fn resilient_planner_gap_to_optimum() {
         let e_pair = exact::evaluate(&s, &pl, &ExactLimits::default())
             .unwrap()
             .mean_capture_time;
-        // where the planner's objective is exact, more moves never end worse
-        // (with stationary sensors and in-execution failures it searches a
-        // `withdraw` stand-in and polishes after: no such guarantee)
-        let exact_objective = rmures::algo::planners::dense::dense_exact_reason(&s).is_none();
         assert!(
-            e_opt - 1e-9 <= e_pair && (!exact_objective || e_pair <= e + 1e-9 * e),
+            e_opt - 1e-9 <= e_pair && e_pair <= e + 1e-9 * e,
             "seed {seed}: pair windows {e_pair}, default {e}, optimum {e_opt}"
         );
         pair_gaps.push(((e_pair - e_opt) / e_opt, seed));
@@ -287,7 +283,7 @@ fn resilient_planner_gap_to_optimum() {
         pair_worst.1,
         pair_gaps.iter().filter(|g| g.0 < 1e-9).count()
     );
-    // measured (the same 100 instances): mean 0.056 %, worst 1.9 % (seed
+    // measured (the same 100 instances): mean 0.055 %, worst 1.9 % (seed
     // 1002), optimal in 89: the moves of two robots at once close most of
     // the default's gap, the worst case (seed 1036) included
     let default_mean = gaps.iter().map(|g| g.0).sum::<f64>() / gaps.len() as f64;
@@ -375,14 +371,10 @@ fn rebuilds_kicks_reroutes_and_pair_windows_never_worsen_the_default_plan() {
         seed += 1;
         let s = random_instance(seed);
         let e0 = exact_e(&s, &base);
-        // the pair windows run last, on the planner's own objective: with
-        // stationary sensors and in-execution failures that is a `withdraw`
-        // stand-in, polished after, so there they may end worse
-        let stand_in = rmures::algo::planners::dense::dense_exact_reason(&s).is_some();
         for (i, p) in moves.iter().enumerate() {
             let e = exact_e(&s, p);
             assert!(
-                e <= e0 + 1e-9 * e0 || (i == 4 && stand_in),
+                e <= e0 + 1e-9 * e0,
                 "seed {seed}, move {i}: {e} worse than the default's {e0}"
             );
             if e < e0 - 1e-9 * e0 {
@@ -954,16 +946,39 @@ fn reroute_gain_is_exact_for_one_robot_and_one_step() {
     }
 }
 
+/// The target of `s` moving to a uniformly drawn neighbour and never
+/// staying (a matrix whose rows leave out their own node).
+fn never_staying(s: &Scenario) -> Scenario {
+    let g = &s.graph;
+    let rows = (0..g.num_nodes())
+        .map(|u| {
+            let nb: Vec<NodeId> = g
+                .closed_neighbourhood(u)
+                .iter()
+                .map(|&v| v as NodeId)
+                .filter(|&v| v != u)
+                .collect();
+            let p = 1.0 / nb.len() as f64;
+            nb.into_iter().map(|v| (v, p)).collect()
+        })
+        .collect();
+    let mut s = s.clone();
+    s.target = TargetModel::new(s.target.start.clone(), Motion::Matrix(rows), 1);
+    s
+}
+
 /// The window search's sparse scoring (`y_sparse`, `delta_capture`, `sum`,
-/// `dot`) gives the exact change of `E[T]` for a re-routed stretch, and
-/// restricting it to the alive sets the robot's change can reach
-/// (`Dense::delta_sets`) changes no bit of the score.
+/// `dot`) gives the exact change of `E[T]` for a re-routed stretch, also
+/// for a target that never stays where it is (the sets with no robot left
+/// keep it still all the same), and restricting it to the alive sets the
+/// robot's change can reach (`Dense::delta_sets`) changes no bit of the
+/// score.
 #[test]
 fn sparse_window_scores_are_exact_and_the_alive_set_restriction_changes_no_bit() {
     use rmures::algo::planners::dense::{Dense, SparseDelta};
     use rmures::algo::planners::tables::Tables;
-    let (mut seed, mut checked, mut restricted) = (7000, 0, 0);
-    while checked < 150 {
+    let (mut seed, mut checked, mut restricted, mut never_stays) = (7000, 0, 0, 0);
+    while checked < 800 {
         seed += 1;
         let Some(WindowCase {
             s,
@@ -976,51 +991,59 @@ fn sparse_window_scores_are_exact_and_the_alive_set_restriction_changes_no_bit()
         else {
             continue;
         };
-        let mut d = Dense::new(&s);
-        let tm = s.t_max as usize;
-        let tb = Tables::new(&mut d, paths.clone());
-        let mut changed = paths.clone();
-        changed[r][a..=b].copy_from_slice(&new);
-        let want = Tables::new(&mut d, changed).mean_capture_time() - tb.mean_capture_time();
-        let (n, ns) = (d.n, d.ns);
-        let score = |sets: &[usize]| -> f64 {
-            let mut delta = SparseDelta::new(n, ns);
-            let (mut y, mut next) = (SparseDelta::new(n, ns), SparseDelta::new(n, ns));
-            let mut acc = 0.0;
-            for t in a..=b {
-                d.y_sparse(t as u32, sets, &mut delta, &mut y);
-                let mut pos: Vec<NodeId> = paths.iter().map(|p| p[t]).collect();
-                pos[r] = new[t - a];
-                let old = paths[r][t];
-                d.delta_capture(&y, r, pos[r], old, &pos, tb.alpha(t), sets, &mut next);
-                if t == b {
-                    return acc + next.dot(tb.backward(t), sets);
+        // each case as drawn, and again with a target that never stays
+        let mut cases = vec![s.clone()];
+        if s.graph.num_nodes() > 1 {
+            cases.push(never_staying(&s));
+            never_stays += 1;
+        }
+        for s in cases {
+            let mut d = Dense::new(&s);
+            let tm = s.t_max as usize;
+            let tb = Tables::new(&mut d, paths.clone());
+            let mut changed = paths.clone();
+            changed[r][a..=b].copy_from_slice(&new);
+            let want = Tables::new(&mut d, changed).mean_capture_time() - tb.mean_capture_time();
+            let (n, ns) = (d.n, d.ns);
+            let score = |sets: &[usize]| -> f64 {
+                let mut delta = SparseDelta::new(n, ns);
+                let (mut y, mut next) = (SparseDelta::new(n, ns), SparseDelta::new(n, ns));
+                let mut acc = 0.0;
+                for t in a..=b {
+                    d.y_sparse(t as u32, sets, &mut delta, &mut y);
+                    let mut pos: Vec<NodeId> = paths.iter().map(|p| p[t]).collect();
+                    pos[r] = new[t - a];
+                    let old = paths[r][t];
+                    d.delta_capture(&y, r, pos[r], old, &pos, tb.alpha(t), sets, &mut next);
+                    if t == b {
+                        return acc + next.dot(tb.backward(t), sets);
+                    }
+                    if t < tm {
+                        acc += next.sum(sets);
+                    }
+                    std::mem::swap(&mut delta, &mut next);
                 }
-                if t < tm {
-                    acc += next.sum(sets);
-                }
-                std::mem::swap(&mut delta, &mut next);
-            }
-            unreachable!()
-        };
-        let every: Vec<usize> = (0..ns).collect();
-        let sets = d.delta_sets(r);
-        let (all, only) = (score(&every), score(&sets));
-        assert_eq!(
-            all.to_bits(),
-            only.to_bits(),
-            "seed {seed}: {all} vs {only}"
-        );
-        assert!(
-            (all - want).abs() < 1e-9 * want.abs().max(1.0),
-            "seed {seed}: sparse score {all}, exact change {want}"
-        );
-        restricted += usize::from(sets.len() < ns);
-        checked += 1;
+                unreachable!()
+            };
+            let every: Vec<usize> = (0..ns).collect();
+            let sets = d.delta_sets(r);
+            let (all, only) = (score(&every), score(&sets));
+            assert_eq!(
+                all.to_bits(),
+                only.to_bits(),
+                "seed {seed}: {all} vs {only}"
+            );
+            assert!(
+                (all - want).abs() < 1e-9 * want.abs().max(1.0),
+                "seed {seed}: sparse score {all}, exact change {want}"
+            );
+            restricted += usize::from(sets.len() < ns);
+            checked += 1;
+        }
     }
     assert!(
-        restricted > 10,
-        "the restriction applied to only {restricted} instances"
+        restricted > 10 && never_stays > 50,
+        "the restriction applied to only {restricted} cases, a never-staying target to {never_stays}"
     );
 }
 

@@ -72,6 +72,8 @@ def table2(dirs: str, rho: str = "rho_pre"):
     for row in rows(dirs):
         if row["algorithm"] in PLANNERS:
             key = (row["graph"].lower(), int(row["robots"]), failure_key(row, rho))
+            if (key, row["algorithm"]) in out:
+                sys.exit(f"{dirs}: two {row['algorithm']} cells for {key} (one run directory per cell set)")
             out[(key, row["algorithm"])] = exact(row)
     return out
 
@@ -155,7 +157,12 @@ def adaptive(argv):
     print()
     if gains:
         print(gains_line(a, gains))
-    print(f"- {a} (thorough) is worse than {r} (thorough) in " + (", ".join(worse) if worse else "no cell") + ".")
+    compared = sum(thorough.get((key, a)) is not None for key in cells)
+    print(
+        f"- {a} (thorough) is worse than {r} (thorough) in "
+        + (", ".join(worse) if worse else "no cell")
+        + f" (of the {compared} of {len(cells)} cells with both figures)."
+    )
 
 
 def main(argv):

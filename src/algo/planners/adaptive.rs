@@ -81,7 +81,7 @@ impl Algorithm for AdaptivePlannerAlgorithm {
     }
     fn prepare(&self, s: &Scenario, ctx: &PrepareContext) -> anyhow::Result<Prepared> {
         let budget = ctx.planners.memory_bytes();
-        let tables = resilient::exact_table_bytes(s, self.0.window);
+        let tables = resilient::exact_table_bytes(s, &self.0);
         if tables > budget {
             anyhow::bail!(
                 "adaptive_planner: its exact tables would take {:.2} GiB, more than `evaluation.memory_budget_mib: {}`",

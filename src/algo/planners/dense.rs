@@ -760,14 +760,19 @@ impl<'a> Dense<'a> {
             }
             tmp.fill(0.0);
         }
+        // alive set 0 (no robot left) keeps its target where it is, unless
+        // sensors watch it; the other sets' entries outside `sets` are zero
+        let still = !self.sensors_at_start && sets.first() == Some(&0);
         for &u in &delta.supp {
             for (v, _) in self.moves().leaving(u) {
                 out.touch(v);
             }
+            // a target kept still lands on `u` even where the motion never
+            // stays (a matrix row without `u`): in the support too
+            if still {
+                out.touch(u);
+            }
         }
-        // alive set 0 (no robot left) keeps its target where it is, unless
-        // sensors watch it; the other sets' entries outside `sets` are zero
-        let still = !self.sensors_at_start && sets.first() == Some(&0);
         let succ = self.moves();
         move_lanes(
             &delta.supp,

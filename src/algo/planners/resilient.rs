@@ -111,13 +111,19 @@ pub enum PlannerMode {
     Sampled,
 }
 
-/// Bytes of the exact mode's tables for `s`: forward, pre-capture and
-/// backward vectors of `2^N n` numbers for every step, and the search's
-/// scratch (`window + 3` more).
-pub fn exact_table_bytes(s: &Scenario, window: usize) -> u64 {
+/// Bytes of the exact mode's tables for `s` under `p`: forward,
+/// pre-capture and backward vectors of `2^N n` numbers for every step, and
+/// the search's scratch (`window + 3` more, and `pair_window + 3` for the
+/// pair windows, which hold theirs during a local search).
+pub fn exact_table_bytes(s: &Scenario, p: &ResilientPlannerParams) -> u64 {
     let ns = 1u64 << s.num_robots().min(62);
     let per_step = ns.saturating_mul(s.num_nodes() as u64 * 8);
-    per_step.saturating_mul(3 * (s.t_max as u64 + 1) + window as u64 + 3)
+    let pairs = if p.pair_window > 0 {
+        p.pair_window + 3
+    } else {
+        0
+    };
+    per_step.saturating_mul(3 * (s.t_max as u64 + 1) + (p.window + 3 + pairs) as u64)
 }
 
 /// Which mode `p` plans `s` with under a budget of `budget` bytes, or why it cannot.
@@ -126,7 +132,7 @@ pub fn choose_mode(
     p: &ResilientPlannerParams,
     budget: u64,
 ) -> Result<PlannerMode, String> {
-    let fits = s.num_robots() <= MAX_DENSE_ROBOTS && exact_table_bytes(s, p.window) <= budget;
+    let fits = s.num_robots() <= MAX_DENSE_ROBOTS && exact_table_bytes(s, p) <= budget;
     let sampled_fits = Sampled::table_bytes(s, p.failure_samples, p.construct_horizon) <= budget;
     let over = |what: &str, bytes: u64| {
         format!(
@@ -141,7 +147,7 @@ pub fn choose_mode(
             "resilient_planner: mode exact plans with 2^N alive sets, N <= {MAX_DENSE_ROBOTS}; robots.count is {} (mode: auto switches to sampled failure histories)",
             s.num_robots()
         )),
-        PlannerMode::Exact => Err(over("exact", exact_table_bytes(s, p.window))
+        PlannerMode::Exact => Err(over("exact", exact_table_bytes(s, p))
             + " (mode: auto switches to sampled failure histories)"),
         PlannerMode::Auto if fits => Ok(PlannerMode::Exact),
         _ if sampled_fits => Ok(PlannerMode::Sampled),
@@ -404,12 +410,27 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
             Some(cand)
         },
     );
+    // on a `withdraw` stand-in the pair windows' gains are the stand-in's:
+    // the plan before them is polished too, and kept unless they pay off
+    let before_pairs = (approx && p.pair_window > 0).then(|| tables.paths.clone());
     pair_descent(&mut d, &mut tables, p, &mut stats);
     tables.settle(&mut d);
     stats.planned = tables.mean_capture_time();
     let mut paths = tables.paths;
     if approx {
         polish(s, &mut paths, p.polish_evaluations, &mut stats);
+        if let Some(mut before) = before_pairs {
+            polish(s, &mut before, p.polish_evaluations, &mut stats);
+            let e = |paths: &[Vec<NodeId>]| {
+                exact::evaluate(s, paths, &ExactLimits::default()).map(|e| e.mean_capture_time)
+            };
+            if let (Ok(with), Ok(without)) = (e(&paths), e(&before)) {
+                if with >= without || with.is_nan() {
+                    paths = before;
+                    stats.pair_moves = 0;
+                }
+            }
+        }
         if let Ok(e) = exact::evaluate(s, &paths, &ExactLimits::default()) {
             stats.planned = e.mean_capture_time;
         }
