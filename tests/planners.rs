@@ -218,104 +218,105 @@ fn optimal_paths_equals_brute_force() {
     assert!(checked >= 20, "only {checked} instances small enough");
 }
 
+/// `resilient_planner`'s plan for `s` under `p` and its exact `E[T]`.
+fn planned_e(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, f64) {
+    let (pl, _) = plan(s, p);
+    let e = exact::evaluate(s, &pl, &ExactLimits::default())
+        .unwrap()
+        .mean_capture_time;
+    (pl, e)
+}
+
+/// Relative gaps to the optimum, each with its instance's seed.
+#[derive(Default)]
+struct Gaps(Vec<(f64, u64)>);
+
+impl Gaps {
+    fn mean(&self) -> f64 {
+        self.0.iter().map(|g| g.0).sum::<f64>() / self.0.len() as f64
+    }
+    /// The largest gap and its seed (the first of equals).
+    fn worst(&self) -> (f64, u64) {
+        self.0
+            .iter()
+            .cloned()
+            .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a })
+    }
+    fn optimal(&self) -> usize {
+        self.0.iter().filter(|g| g.0 < 1e-9).count()
+    }
+    fn print(&self, search: &str) {
+        let worst = self.worst();
+        println!(
+            "{search} vs optimal_paths on {} random instances: mean relative gap {:.4}%, worst {:.4}% (seed {}), optimal in {}",
+            self.0.len(),
+            100.0 * self.mean(),
+            100.0 * worst.0,
+            worst.1,
+            self.optimal()
+        );
+    }
+}
+
 #[test]
 fn resilient_planner_gap_to_optimum() {
-    let mut gaps = Vec::new();
-    let mut thorough_gaps = Vec::new();
     let thorough = ResilientPlannerParams {
         kicks: 100,
         guided_kicks: 500,
         ..Default::default()
     };
     // the default search, then windows of two robots at once
-    let mut pair_gaps = Vec::new();
     let pairs = ResilientPlannerParams {
         pair_window: 2,
         ..Default::default()
     };
+    let (mut gaps, mut thorough_gaps, mut pair_gaps) =
+        (Gaps::default(), Gaps::default(), Gaps::default());
     let mut seed = 1000;
-    while gaps.len() < 100 {
+    while gaps.0.len() < 100 {
         seed += 1;
         let s = random_instance(seed);
         if plan_count(&s) > 30_000.0 {
             continue;
         }
         let (_, e_opt, _) = optimum(&s).unwrap();
-        let (pl, _) = plan(&s, &ResilientPlannerParams::default());
+        let (pl, e) = planned_e(&s, &ResilientPlannerParams::default());
         for (p, &st) in pl.iter().zip(&s.starts) {
             assert_eq!(p[0], st);
             assert!(p.windows(2).all(|w| s.graph.is_move(w[0], w[1])));
         }
-        let e = exact::evaluate(&s, &pl, &ExactLimits::default())
-            .unwrap()
-            .mean_capture_time;
         assert!(e >= e_opt - 1e-9, "seed {seed}: planner below the optimum?");
-        gaps.push(((e - e_opt) / e_opt, seed));
-        // the thorough search (docs/planners.md) starts from this plan
-        let (pl, _) = plan(&s, &thorough);
-        let e_th = exact::evaluate(&s, &pl, &ExactLimits::default())
-            .unwrap()
-            .mean_capture_time;
-        assert!(
-            e_opt - 1e-9 <= e_th && e_th <= e + 1e-9 * e,
-            "seed {seed}: thorough {e_th}, default {e}, optimum {e_opt}"
-        );
-        thorough_gaps.push((e_th - e_opt) / e_opt);
-        let (pl, _) = plan(&s, &pairs);
-        let e_pair = exact::evaluate(&s, &pl, &ExactLimits::default())
-            .unwrap()
-            .mean_capture_time;
-        assert!(
-            e_opt - 1e-9 <= e_pair && e_pair <= e + 1e-9 * e,
-            "seed {seed}: pair windows {e_pair}, default {e}, optimum {e_opt}"
-        );
-        pair_gaps.push(((e_pair - e_opt) / e_opt, seed));
+        gaps.0.push(((e - e_opt) / e_opt, seed));
+        // the thorough search (docs/planners.md) and the pair windows start
+        // from this plan: never below the optimum, never above the default
+        for (p, more, name) in [
+            (&thorough, &mut thorough_gaps, "thorough"),
+            (&pairs, &mut pair_gaps, "pair windows"),
+        ] {
+            let (_, e_more) = planned_e(&s, p);
+            assert!(
+                e_opt - 1e-9 <= e_more && e_more <= e + 1e-9 * e,
+                "seed {seed}: {name} {e_more}, default {e}, optimum {e_opt}"
+            );
+            more.0.push(((e_more - e_opt) / e_opt, seed));
+        }
     }
-    let pair_mean = pair_gaps.iter().map(|g| g.0).sum::<f64>() / pair_gaps.len() as f64;
-    let pair_worst = pair_gaps
-        .iter()
-        .cloned()
-        .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a });
-    println!(
-        "pair windows ({{pair_window: 2}}): mean gap {:.4}%, worst {:.4}% (seed {}), optimal in {}",
-        100.0 * pair_mean,
-        100.0 * pair_worst.0,
-        pair_worst.1,
-        pair_gaps.iter().filter(|g| g.0 < 1e-9).count()
-    );
+    pair_gaps.print("pair windows ({pair_window: 2})");
     // measured (the same 100 instances): mean 0.055 %, worst 1.9 % (seed
     // 1002), optimal in 89: the moves of two robots at once close most of
     // the default's gap, the worst case (seed 1036) included
-    let default_mean = gaps.iter().map(|g| g.0).sum::<f64>() / gaps.len() as f64;
+    let (pair_mean, pair_worst) = (pair_gaps.mean(), pair_gaps.worst());
     assert!(
-        pair_mean < 0.5 * default_mean,
+        pair_mean < 0.5 * gaps.mean(),
         "pair windows' mean gap {pair_mean}"
     );
     assert!(
         pair_worst.0 < 0.05,
         "pair windows' worst gap {pair_worst:?}"
     );
-    let thorough_mean = thorough_gaps.iter().sum::<f64>() / thorough_gaps.len() as f64;
-    println!(
-        "thorough search ({{kicks: 100, guided_kicks: 500}}): mean gap {:.4}%, worst {:.4}%, optimal in {}",
-        100.0 * thorough_mean,
-        100.0 * thorough_gaps.iter().cloned().fold(0.0, f64::max),
-        thorough_gaps.iter().filter(|&&g| g < 1e-9).count()
-    );
-    let mean = gaps.iter().map(|g| g.0).sum::<f64>() / gaps.len() as f64;
-    let worst = gaps
-        .iter()
-        .cloned()
-        .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a });
-    let optimal = gaps.iter().filter(|g| g.0 < 1e-9).count();
-    println!(
-        "resilient_planner vs optimal_paths on {} random instances: mean relative gap {:.4}%, worst {:.4}% (seed {}), optimal in {}",
-        gaps.len(),
-        100.0 * mean,
-        100.0 * worst.0,
-        worst.1,
-        optimal
-    );
+    thorough_gaps.print("thorough search ({kicks: 100, guided_kicks: 500})");
+    gaps.print("resilient_planner");
+    let (mean, worst, optimal) = (gaps.mean(), gaps.worst(), gaps.optimal());
     // measured (seed 1000.., 100 instances): mean 0.44 %, worst 13.2 % (seed
     // 1036: reactive target, both robots would have to change at once, which
     // one-robot-at-a-time descent cannot do), optimal in 67
@@ -331,12 +332,7 @@ fn resilient_planner_gap_to_optimum() {
 /// each must also find something.
 #[test]
 fn rebuilds_kicks_reroutes_and_pair_windows_never_worsen_the_default_plan() {
-    let exact_e = |s: &Scenario, p: &ResilientPlannerParams| {
-        let (pl, _) = plan(s, p);
-        exact::evaluate(s, &pl, &ExactLimits::default())
-            .unwrap()
-            .mean_capture_time
-    };
+    let exact_e = |s: &Scenario, p: &ResilientPlannerParams| planned_e(s, p).1;
     // windows of one step, so that the tiny instances' plans are not
     // already optimal for every single robot (a window of 4 covers t_max)
     let base = ResilientPlannerParams {

@@ -67,7 +67,8 @@ def failure_key(row, rho: str):
     return tuple(schedule["schedule"])
 
 
-def table2(dirs: str, rho: str = "rho_pre"):
+def exact_figures(dirs: str, rho: str = "rho_pre"):
+    """The planners' exact RS by ((graph, N, failure level), planner)."""
     out = {}
     for row in rows(dirs):
         if row["algorithm"] in PLANNERS:
@@ -76,6 +77,11 @@ def table2(dirs: str, rho: str = "rho_pre"):
                 sys.exit(f"{dirs}: two {row['algorithm']} cells for {key} (one run directory per cell set)")
             out[(key, row["algorithm"])] = exact(row)
     return out
+
+
+def fmt(x) -> str:
+    """An RS as printed (`-` for a missing cell)."""
+    return "-" if x is None else f"{x:.4f}"
 
 
 def level(rho) -> str:
@@ -104,7 +110,7 @@ def per_step(argv):
     """Table III reading 1: resilient_planner, default against thorough."""
     if len(argv) != 2:
         sys.exit(__doc__)
-    default, thorough = table2(argv[0], "rho_exec"), table2(argv[1], "rho_exec")
+    default, thorough = exact_figures(argv[0], "rho_exec"), exact_figures(argv[1], "rho_exec")
     p = PLANNERS[0]
     cells = in_order(key for key, q in thorough if q == p)
     print(f"| graph | N | rho or schedule | {p} default | {p} thorough | change |")
@@ -114,7 +120,7 @@ def per_step(argv):
         graph, n, rho = key
         d, t = default.get((key, p)), thorough[(key, p)]
         change = "-" if d is None else f"{100 * (t - d) / d:+.1f} %"
-        print(f"| {graph.upper()} | {n} | {level(rho)} | {'-' if d is None else f'{d:.4f}'} | {t:.4f} | {change} |")
+        print(f"| {graph.upper()} | {n} | {level(rho)} | {fmt(d)} | {t:.4f} | {change} |")
         if d is not None:
             gains.append((d - t) / d)
     print()
@@ -139,13 +145,12 @@ def adaptive(argv):
     """Table III: adaptive_planner default and thorough, resilient_planner thorough."""
     if len(argv) != 3:
         sys.exit(__doc__)
-    default, thorough, fixed = (table2(d, "rho_exec") for d in argv)
+    default, thorough, fixed = (exact_figures(d, "rho_exec") for d in argv)
     a, r = PLANNERS[1], PLANNERS[0]
     cells = in_order(key for key, q in fixed if q == r)
     print(f"| graph | N | rho or schedule | {a} default | {a} thorough | {r} thorough |")
     print("|---|---|---|---|---|---|")
     gains, worse = [], []
-    fmt = lambda x: "-" if x is None else f"{x:.4f}"
     for key in cells:
         graph, n, rho = key
         d, t, f = default.get((key, a)), thorough.get((key, a)), fixed[(key, r)]
@@ -172,7 +177,7 @@ def main(argv):
         return adaptive(argv[1:])
     if len(argv) != 4:
         sys.exit(__doc__)
-    default, thorough = table2(argv[0]), table2(argv[1])
+    default, thorough = exact_figures(argv[0]), exact_figures(argv[1])
     team_default, team_thorough = team(argv[2]), team(argv[3])
     cells = sorted({key for key, _ in thorough})
     head = ["graph", "N", "rho"]
@@ -180,7 +185,6 @@ def main(argv):
     head += ["floor (default team sizes)", "floor (thorough team sizes)"]
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
-    fmt = lambda x: "-" if x is None else f"{x:.4f}"
     gains = {p: [] for p in PLANNERS}
     adaptive_worse = []
     for key in cells:

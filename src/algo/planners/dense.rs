@@ -763,8 +763,9 @@ impl<'a> Dense<'a> {
         // alive set 0 (no robot left) keeps its target where it is, unless
         // sensors watch it; the other sets' entries outside `sets` are zero
         let still = !self.sensors_at_start && sets.first() == Some(&0);
+        let succ = self.moves();
         for &u in &delta.supp {
-            for (v, _) in self.moves().leaving(u) {
+            for (v, _) in succ.leaving(u) {
                 out.touch(v);
             }
             // a target kept still lands on `u` even where the motion never
@@ -773,7 +774,6 @@ impl<'a> Dense<'a> {
                 out.touch(u);
             }
         }
-        let succ = self.moves();
         move_lanes(
             &delta.supp,
             succ,
@@ -1012,17 +1012,11 @@ crate::nn::simd::avx2_dispatch! {
     /// pair's `m[b] += m[a] p; m[a] = m[a] (1 - p)`.
     fn split / split_portable(m: &mut [f64], ns: usize, r: usize, p: f64) {
         debug_assert!(2 << r <= ns && m.len() % ns == 0);
-        let pair = |b: &mut f64, a: &mut f64| {
+        pairs(m, r, |b, a| {
             let x = *a;
             *b += x * p;
             *a = x * (1.0 - p);
-        };
-        match 1 << r {
-            1 => blocks::<1>(m, pair),
-            2 => blocks::<2>(m, pair),
-            4 => blocks::<4>(m, pair),
-            l => runs(m, l, pair),
-        }
+        });
     }
 }
 
@@ -1030,29 +1024,24 @@ crate::nn::simd::avx2_dispatch! {
     /// [`split`]'s adjoint: each pair's `w[a] = (1 - p) w[a] + p w[b]`.
     fn split_back / split_back_portable(w: &mut [f64], ns: usize, r: usize, p: f64) {
         debug_assert!(2 << r <= ns && w.len() % ns == 0);
-        let pair = |b: &mut f64, a: &mut f64| *a = (1.0 - p) * *a + p * *b;
-        match 1 << r {
-            1 => blocks::<1>(w, pair),
-            2 => blocks::<2>(w, pair),
-            4 => blocks::<4>(w, pair),
-            l => runs(w, l, pair),
-        }
+        pairs(w, r, |b, a| *a = (1.0 - p) * *a + p * *b);
     }
 }
 
-/// `f(b, a)` for every pair of a vector's blocks of `2 L` numbers (`L`
-/// known at compile time, so the short runs of robots 0-2 unroll).
+/// `f(b, a)` for robot `r`'s every pair of entries `b` (set without `r`)
+/// and `a = b + 2^r`, in blocks of `2^(r + 1)`; the runs of robots 0-2 are
+/// constants here, so their short loops unroll.
 #[inline(always)]
-fn blocks<const L: usize>(m: &mut [f64], f: impl Fn(&mut f64, &mut f64)) {
-    for block in m.chunks_exact_mut(2 * L) {
-        let (bs, as_) = block.split_at_mut(L);
-        for (b, a) in bs.iter_mut().zip(as_) {
-            f(b, a);
-        }
+fn pairs(m: &mut [f64], r: usize, f: impl Fn(&mut f64, &mut f64)) {
+    match 1 << r {
+        1 => runs(m, 1, f),
+        2 => runs(m, 2, f),
+        4 => runs(m, 4, f),
+        l => runs(m, l, f),
     }
 }
 
-/// [`blocks`] for runs of `l` numbers.
+/// `f(b, a)` for the two halves of every block of `2 l` numbers.
 #[inline(always)]
 fn runs(m: &mut [f64], l: usize, f: impl Fn(&mut f64, &mut f64)) {
     for block in m.chunks_exact_mut(2 * l) {

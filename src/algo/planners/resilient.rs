@@ -524,28 +524,13 @@ fn pair_descent(d: &mut Dense, tb: &mut Tables, p: &ResilientPlannerParams, stat
                 for a in 1..=tm {
                     for l in 1..=p.pair_window.min(tm + 1 - a) {
                         let b = a + l - 1;
-                        tb.settle(d);
-                        tb.ready(d, 0, (b + 1).min(tm));
-                        let cur = tb.mean_capture_time();
-                        let mut w = Window {
-                            robots: &[r1, r2],
-                            a,
-                            b,
-                            base: tb.prefix(a - 1),
-                            best: cur - 1e-10 * cur.max(1.0),
-                            best_walk: Vec::new(),
-                            walk: vec![0; 2 * l],
-                            bufs: &mut bufs,
-                            scratch: &mut scratch,
-                            candidates: 0,
-                        };
-                        w.bufs[0].copy_from_slice(tb.forward(a - 1));
-                        window_dfs(d, tb, &mut w, 0, 0.0);
-                        stats.candidates += w.candidates;
-                        if w.best_walk.is_empty() {
+                        let robots = [r1, r2];
+                        let (walk, candidates) =
+                            dense_window(d, tb, &robots, (a, b), &mut bufs, &mut scratch);
+                        stats.candidates += candidates;
+                        if walk.is_empty() {
                             continue;
                         }
-                        let walk = std::mem::take(&mut w.best_walk);
                         tb.apply(r1, a, &walk[..l]);
                         tb.apply(r2, a, &walk[l..]);
                         stats.pair_moves += 1;
@@ -1032,25 +1017,7 @@ fn local_search_in(
                         let walk = if kept { sw.best_walk } else { Vec::new() };
                         (walk, sw.candidates)
                     } else {
-                        // the dense search compares whole `E[T]`s
-                        tb.settle(d);
-                        tb.ready(d, 0, (b + 1).min(tm));
-                        let cur = tb.mean_capture_time();
-                        let mut w = Window {
-                            robots: &[r],
-                            a,
-                            b,
-                            base: tb.prefix(a - 1),
-                            best: cur - 1e-10 * cur.max(1.0),
-                            best_walk: Vec::new(),
-                            walk: vec![0; l],
-                            bufs: &mut bufs,
-                            scratch: &mut scratch,
-                            candidates: 0,
-                        };
-                        w.bufs[0].copy_from_slice(tb.forward(a - 1));
-                        window_dfs(d, tb, &mut w, 0, 0.0);
-                        (w.best_walk, w.candidates)
+                        dense_window(d, tb, &[r], (a, b), &mut bufs, &mut scratch)
                     };
                     stats.candidates += candidates;
                     if !walk.is_empty() {
@@ -1186,6 +1153,40 @@ fn sparse_dfs(d: &mut Dense, tb: &Tables, w: &mut SparseWindow, k: usize, acc: f
     }
 }
 
+/// The best strict improvement of the exact `E[T]` by the robots `robots`
+/// re-routing their steps `a..=b` together ([`window_dfs`] from the
+/// tables' `M_{a-1}`): the walks, robot after robot (none if nothing
+/// improves), and the candidates scored.
+fn dense_window(
+    d: &mut Dense,
+    tb: &mut Tables,
+    robots: &[usize],
+    (a, b): (usize, usize),
+    bufs: &mut Vec<Vec<f64>>,
+    scratch: &mut Vec<f64>,
+) -> (Vec<NodeId>, u64) {
+    let tm = d.s.t_max as usize;
+    // the dense search compares whole `E[T]`s
+    tb.settle(d);
+    tb.ready(d, 0, (b + 1).min(tm));
+    let cur = tb.mean_capture_time();
+    let mut w = Window {
+        robots,
+        a,
+        b,
+        base: tb.prefix(a - 1),
+        best: cur - 1e-10 * cur.max(1.0),
+        best_walk: Vec::new(),
+        walk: vec![0; robots.len() * (b + 1 - a)],
+        bufs,
+        scratch,
+        candidates: 0,
+    };
+    w.bufs[0].copy_from_slice(tb.forward(a - 1));
+    window_dfs(d, tb, &mut w, 0, 0.0);
+    (w.best_walk, w.candidates)
+}
+
 /// The dense window search: every combination of the window's robots'
 /// moves at step `a + k` (the first robot's outermost, each robot's in
 /// [`window_moves`]' order), stepped densely from `M_{a+k-1}`, abandoned
@@ -1202,13 +1203,13 @@ fn window_dfs(d: &mut Dense, tb: &Tables, w: &mut Window, k: usize, acc: f64) {
     // each robot's node before this step and its moves at it
     let mut from = [0; 2];
     let mut choices: [Vec<NodeId>; 2] = Default::default();
-    let mut rejoins = false;
+    // a window that ends before `t_max` re-joins the paths at `b + 1`
+    let rejoins = w.b < tm;
     for (j, &r) in w.robots.iter().enumerate() {
         let walk = &w.walk[j * l..(j + 1) * l];
-        let (f, target, moves) = window_moves(g, &tb.paths, r, (w.a, w.b), k, walk, tm);
+        let (f, _, moves) = window_moves(g, &tb.paths, r, (w.a, w.b), k, walk, tm);
         from[j] = f;
         choices[j].extend(moves);
-        rejoins = target.is_some();
         if choices[j].is_empty() {
             return;
         }
