@@ -386,6 +386,63 @@ fn rebuilds_kicks_reroutes_and_pair_windows_never_worsen_the_default_plan() {
     );
 }
 
+/// With stationary sensors and in-execution failures the search runs on a
+/// `withdraw` stand-in, where a move's gain is the stand-in's and can be a
+/// loss on the scenario (before the guard: kicks ended worse on 36 and
+/// exchanges on 51 of 680 such instances, by up to 10 %, e.g. seeds 3041,
+/// 3063, 3697). The plans before the opt-in moves are polished too and the
+/// best exact one kept, so none ends worse than the default search.
+#[test]
+fn on_a_withdraw_stand_in_no_opt_in_move_ends_worse_than_the_default() {
+    let base = ResilientPlannerParams {
+        window: 1,
+        ..Default::default()
+    };
+    let moves = [
+        ResilientPlannerParams {
+            kicks: 30,
+            ..base.clone()
+        },
+        ResilientPlannerParams {
+            exchanges: 3,
+            ..base.clone()
+        },
+        ResilientPlannerParams {
+            kicks: 20,
+            guided_kicks: 20,
+            pair_window: 1,
+            ..base.clone()
+        },
+    ];
+    let (mut better, mut seed, mut checked) = ([0; 3], 3000, 0);
+    while checked < 100 {
+        seed += 1;
+        let s = random_instance(seed);
+        let stand_in = s.failure.failed_robots == FailedRobots::StationarySensor
+            && matches!(&s.failure.in_execution, ExecFailures::PerStep(p) if p.iter().any(|&x| x > 0.0));
+        if !stand_in {
+            continue;
+        }
+        checked += 1;
+        let e0 = planned_e(&s, &base).1;
+        for (i, p) in moves.iter().enumerate() {
+            let e = planned_e(&s, p).1;
+            assert!(
+                e <= e0 + 1e-9 * e0,
+                "seed {seed}, move {i}: {e} worse than the default's {e0}"
+            );
+            if e < e0 - 1e-9 * e0 {
+                better[i] += 1;
+            }
+        }
+    }
+    // the guard keeps the moves' real gains
+    assert!(
+        better.iter().all(|&b| b >= 3),
+        "improved instances per move (of {checked}): {better:?}"
+    );
+}
+
 fn line_scenario(target_at: usize, n: usize, t_max: u32) -> Scenario {
     let labels: Vec<Label> = (0..n).map(|i| Label::int(i as i64)).collect();
     let e: Vec<(Label, Label)> = (1..n)

@@ -23,7 +23,9 @@
 //! 3. With stationary sensors *and* in-execution failures the dense state
 //!    cannot hold where sensors stand, so steps 1-2 optimise the `withdraw`
 //!    approximation and a final polish re-scores windows of 1-2 steps with
-//!    [`crate::exact::evaluate`] (at most `polish_evaluations` calls).
+//!    [`crate::exact::evaluate`] (at most `polish_evaluations` calls). The
+//!    opt-in moves' gains there are the stand-in's, so the plans before them
+//!    are polished too and the best exact one is kept ([`best_polished`]).
 //!
 //! **Scalable mode** ([`super::sampled`]; `mode: auto`, the default,
 //! switches over by itself): the exact tables hold `3 (t_max + 1) 2^N n`
@@ -374,6 +376,10 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
         p.max_sweeps,
         &mut stats,
     );
+    // on a `withdraw` stand-in the opt-in moves' gains are the stand-in's:
+    // the plans before them are polished too, and the best kept (below)
+    let opt_in = p.exchanges + p.kicks + p.guided_kicks + p.reroutes + p.rebuilds > 0;
+    let default_plan = (approx && opt_in).then(|| tables.paths.clone());
     // exchanges: two robots swap their path suffixes where their nodes
     // allow it (a move no window of one robot can make), then descend again
     for _ in 0..p.exchanges {
@@ -410,8 +416,6 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
             Some(cand)
         },
     );
-    // on a `withdraw` stand-in the pair windows' gains are the stand-in's:
-    // the plan before them is polished too, and kept unless they pay off
     let before_pairs = (approx && p.pair_window > 0).then(|| tables.paths.clone());
     pair_descent(&mut d, &mut tables, p, &mut stats);
     tables.settle(&mut d);
@@ -419,23 +423,76 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
     let mut paths = tables.paths;
     if approx {
         polish(s, &mut paths, p.polish_evaluations, &mut stats);
-        if let Some(mut before) = before_pairs {
-            polish(s, &mut before, p.polish_evaluations, &mut stats);
-            let e = |paths: &[Vec<NodeId>]| {
-                exact::evaluate(s, paths, &ExactLimits::default()).map(|e| e.mean_capture_time)
-            };
-            if let (Ok(with), Ok(without)) = (e(&paths), e(&before)) {
-                if with >= without || with.is_nan() {
-                    paths = before;
-                    stats.pair_moves = 0;
-                }
-            }
+        let kept = best_polished(s, p, &mut paths, [default_plan, before_pairs], &mut stats);
+        // a plan from before a move keeps none of that move's gains
+        if kept <= Stage::BeforePairs {
+            stats.pair_moves = 0;
+        }
+        if kept == Stage::Default {
+            stats.exchanges = 0;
+            stats.kicks_kept = 0;
+            stats.guided_kept = 0;
+            stats.reroutes_kept = 0;
+            stats.rebuilds_kept = 0;
         }
         if let Ok(e) = exact::evaluate(s, &paths, &ExactLimits::default()) {
             stats.planned = e.mean_capture_time;
         }
     }
     (paths, stats)
+}
+
+/// The stages of [`plan`] whose plans a `withdraw` stand-in compares.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Stage {
+    /// After the default construction and local search.
+    Default,
+    /// After every opt-in move but the pair windows.
+    BeforePairs,
+    /// After everything.
+    Final,
+}
+
+/// On a `withdraw` stand-in (stationary sensors with in-execution
+/// failures) a move's gain is the stand-in's, not the scenario's: the plans
+/// of the earlier stages (`earlier`: the default search's and the one before
+/// the pair windows, where they ran) are polished too, and `paths` (the
+/// final plan, polished) becomes the one of least exact `E[T]`, the earliest
+/// on a tie, so no opt-in move ends worse than the search without it.
+/// Returns the stage kept.
+fn best_polished(
+    s: &Scenario,
+    p: &ResilientPlannerParams,
+    paths: &mut Vec<Vec<NodeId>>,
+    earlier: [Option<Vec<Vec<NodeId>>>; 2],
+    stats: &mut PlanStats,
+) -> Stage {
+    let e = |paths: &[Vec<NodeId>]| {
+        exact::evaluate(s, paths, &ExactLimits::default())
+            .map(|e| e.mean_capture_time)
+            .ok()
+            .filter(|v| !v.is_nan())
+            .unwrap_or(f64::INFINITY)
+    };
+    let mut best = (e(paths), Stage::Final);
+    let mut kept = None;
+    for (plan, stage) in earlier
+        .into_iter()
+        .zip([Stage::Default, Stage::BeforePairs])
+    {
+        let Some(mut plan) = plan else { continue };
+        polish(s, &mut plan, p.polish_evaluations, stats);
+        let v = e(&plan);
+        // `<=` keeps the earlier of two equal plans (the final one is last)
+        if v <= best.0 && (kept.is_none() || v < best.0) {
+            best = (v, stage);
+            kept = Some(plan);
+        }
+    }
+    if let Some(plan) = kept {
+        *paths = plan;
+    }
+    best.1
 }
 
 /// `p.reroutes` rounds: every robot's whole route re-planned by
