@@ -187,7 +187,7 @@ enum Command {
     /// Table IV; a reactive target: Table V). One column per algorithm of
     /// ours (exact RS where the run has it, else Monte Carlo ± its 95 %
     /// half-width; several files with the same cells, e.g. seeds, give
-    /// `mean (min-max)`), then the paper's figures and whether we beat its best.
+    /// `mean (min-max, n=K)` over the K figures), then the paper's figures and whether we beat its best.
     Compare {
         /// results.json files, or run directories holding one.
         #[arg(required = true)]

@@ -489,7 +489,9 @@ fn fmt_ours(o: &Ours, mean: f64) -> String {
     if o.values.len() > 1 {
         let lo = o.values.iter().cloned().fold(f64::INFINITY, f64::min);
         let hi = o.values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        let _ = write!(s, " ({lo:.3}-{hi:.3})");
+        // the spread and how many figures (training seeds) it is over:
+        // tables mix cells of 3 seeds with cells of more
+        let _ = write!(s, " ({lo:.3}-{hi:.3}, n={})", o.values.len());
     } else if let Some(ci) = o.ci {
         let _ = write!(s, " ±{ci:.3}");
     }
@@ -691,6 +693,33 @@ mod tests {
             out.contains("| MUSEUM | 3 | 0.1 | 0.250 ±0.020 | 0.200 | 0.169 |"),
             "{out}"
         );
+    }
+
+    #[test]
+    fn several_files_of_one_cell_give_its_mean_spread_and_count() {
+        let dir = std::env::temp_dir().join(format!("rmures-seeds-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let files: Vec<_> = [0.2, 0.4, 0.3]
+            .iter()
+            .enumerate()
+            .map(|(seed, rs)| {
+                let f = dir.join(format!("seed{seed}.json"));
+                let cells = serde_json::json!({"cells": [{"algorithm": "vdn", "graph": "office",
+                    "robots": 4, "targets": 1, "t_max": 120, "rho_pre": 0.2, "rho_exec": 0.0,
+                    "target_motion": "random_walk", "seed": seed, "resiliency_score": 0.9,
+                    "ci95_half_width": 1.0, "exact_resiliency_score": rs}]});
+                std::fs::write(&f, cells.to_string()).unwrap();
+                f
+            })
+            .collect();
+        let three = compare(&files, None).unwrap();
+        let one = compare(&files[..1], None).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(
+            three.contains("| OFFICE | 4 | 0.2 | 0.300 (0.200-0.400, n=3) |"),
+            "{three}"
+        );
+        assert!(one.contains("| OFFICE | 4 | 0.2 | 0.200 |"), "{one}");
     }
 
     #[test]

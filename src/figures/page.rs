@@ -259,7 +259,7 @@ pub fn page(
     }
     h.push_str("</ul>\n</nav>\n");
     if let Some(md) = compare {
-        h.push_str("<section id=\"paper\">\n<h2>Against the paper's tables</h2>\n<p>The tables of <code>rmures compare</code> for the same inputs: exact RS unless a ± gives the Monte Carlo 95 % half-width, several seeds as mean (min-max); <em>paper best</em> is the best figure of any algorithm in the paper.</p>\n");
+        h.push_str("<section id=\"paper\">\n<h2>Against the paper's tables</h2>\n<p>The tables of <code>rmures compare</code> for the same inputs: exact RS unless a ± gives the Monte Carlo 95 % half-width, several seeds as mean (min-max, n = how many); <em>paper best</em> is the best figure of any algorithm in the paper.</p>\n");
         h.push_str(&markdown_tables(md));
         h.push_str("</section>\n");
     }
@@ -286,7 +286,7 @@ pub fn page(
         }
         h.push_str("</section>\n");
     }
-    h.push_str("<section id=\"numbers\">\n<h2>The plotted numbers</h2>\n<p>Every point of the figures: the mean over a series' cells (seeds) in one setting; exact unless a ± gives the Monte Carlo 95 % half-width of one run; several seeds as mean (min-max).</p>\n");
+    h.push_str("<section id=\"numbers\">\n<h2>The plotted numbers</h2>\n<p>Every point of the figures: the mean over a series' cells (seeds) in one setting; exact unless a ± gives the Monte Carlo 95 % half-width of one run; several seeds as mean (min-max, n = how many).</p>\n");
     h.push_str(&points_table(entries, order));
     h.push_str("</section>\n");
     if !notes.is_empty() {
