@@ -388,9 +388,9 @@ fn rebuilds_kicks_reroutes_and_pair_windows_never_worsen_the_default_plan() {
 
 /// With stationary sensors and in-execution failures the search runs on a
 /// `withdraw` stand-in, where a move's gain is the stand-in's and can be a
-/// loss on the scenario (before the guard: kicks ended worse on 36 and
-/// exchanges on 51 of 680 such instances, by up to 10 %, e.g. seeds 3041,
-/// 3063, 3697). The plans before the opt-in moves are polished too and the
+/// loss on the scenario (before the guard: kicks ended worse on 38 and
+/// exchanges on 58 of 833 such instances, by up to 16.7 %, e.g. seeds 13,
+/// 3018, 3063). The plans before the opt-in moves are polished too and the
 /// best exact one kept, so none ends worse than the default search.
 #[test]
 fn on_a_withdraw_stand_in_no_opt_in_move_ends_worse_than_the_default() {
@@ -418,9 +418,7 @@ fn on_a_withdraw_stand_in_no_opt_in_move_ends_worse_than_the_default() {
     while checked < 100 {
         seed += 1;
         let s = random_instance(seed);
-        let stand_in = s.failure.failed_robots == FailedRobots::StationarySensor
-            && matches!(&s.failure.in_execution, ExecFailures::PerStep(p) if p.iter().any(|&x| x > 0.0));
-        if !stand_in {
+        if dense::dense_exact_reason(&s).is_none() {
             continue;
         }
         checked += 1;

@@ -286,7 +286,7 @@ pub fn page(
         }
         h.push_str("</section>\n");
     }
-    h.push_str("<section id=\"numbers\">\n<h2>The plotted numbers</h2>\n<p>Every point of the figures: the mean over a series' cells (seeds) in one setting; exact unless a ± gives the Monte Carlo 95 % half-width of one run; several seeds as mean (min-max, n = how many).</p>\n");
+    h.push_str("<section id=\"numbers\">\n<h2>The plotted numbers</h2>\n<p>Every point of the figures: the mean over a series' cells (seeds) in one setting; exact unless a ± gives the Monte Carlo 95 % half-width of one run; several seeds as mean (min-max, how many seeds).</p>\n");
     h.push_str(&points_table(entries, order));
     h.push_str("</section>\n");
     if !notes.is_empty() {

@@ -197,7 +197,7 @@ pub struct PlanStats {
     pub accepted: usize,
     /// Candidate windows scored (complete walks).
     pub candidates: u64,
-    /// Exact evaluations in the polish.
+    /// Exact evaluations in the polishes (of every plan polished).
     pub polish_evaluations: usize,
     /// Ruin-and-recreate rebuilds that improved the plan.
     pub rebuilds_kept: usize,
@@ -378,7 +378,9 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
     );
     // on a `withdraw` stand-in the opt-in moves' gains are the stand-in's:
     // the plans before them are polished too, and the best kept (below)
-    let opt_in = p.exchanges + p.kicks + p.guided_kicks + p.reroutes + p.rebuilds > 0;
+    let opt_in = [p.exchanges, p.kicks, p.guided_kicks, p.reroutes, p.rebuilds]
+        .iter()
+        .any(|&x| x > 0);
     let default_plan = (approx && opt_in).then(|| tables.paths.clone());
     // exchanges: two robots swap their path suffixes where their nodes
     // allow it (a move no window of one robot can make), then descend again
@@ -416,14 +418,18 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
             Some(cand)
         },
     );
-    let before_pairs = (approx && p.pair_window > 0).then(|| tables.paths.clone());
+    let before_pairs = (approx && p.pair_window > 0)
+        .then(|| tables.paths.clone())
+        .filter(|b| default_plan.as_ref() != Some(b));
     pair_descent(&mut d, &mut tables, p, &mut stats);
     tables.settle(&mut d);
     stats.planned = tables.mean_capture_time();
     let mut paths = tables.paths;
     if approx {
+        // an earlier plan the later moves left as it was needs no second polish
+        let earlier = [default_plan, before_pairs].map(|e| e.filter(|e| *e != paths));
         polish(s, &mut paths, p.polish_evaluations, &mut stats);
-        let kept = best_polished(s, p, &mut paths, [default_plan, before_pairs], &mut stats);
+        let kept = best_polished(s, p, &mut paths, earlier, &mut stats);
         // a plan from before a move keeps none of that move's gains
         if kept <= Stage::BeforePairs {
             stats.pair_moves = 0;
@@ -458,8 +464,9 @@ enum Stage {
 /// of the earlier stages (`earlier`: the default search's and the one before
 /// the pair windows, where they ran) are polished too, and `paths` (the
 /// final plan, polished) becomes the one of least exact `E[T]`, the earliest
-/// on a tie, so no opt-in move ends worse than the search without it.
-/// Returns the stage kept.
+/// on a tie, so no opt-in move ends worse than the search without it (a
+/// plan the exact evaluation cannot score is never chosen over the final
+/// one). Returns the stage kept.
 fn best_polished(
     s: &Scenario,
     p: &ResilientPlannerParams,
@@ -484,7 +491,7 @@ fn best_polished(
         polish(s, &mut plan, p.polish_evaluations, stats);
         let v = e(&plan);
         // `<=` keeps the earlier of two equal plans (the final one is last)
-        if v <= best.0 && (kept.is_none() || v < best.0) {
+        if v.is_finite() && v <= best.0 && (kept.is_none() || v < best.0) {
             best = (v, stage);
             kept = Some(plan);
         }
@@ -1388,7 +1395,7 @@ fn polish(s: &Scenario, paths: &mut [Vec<NodeId>], budget: usize, stats: &mut Pl
             }
         }
     }
-    stats.polish_evaluations = used;
+    stats.polish_evaluations += used;
 }
 
 /// Pads and returns; a helper for tests and benches.
