@@ -271,7 +271,10 @@ struct RunArgs {
     /// Output directory [default: runs/<experiment name>, or <name>-eval for eval].
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
-    /// Worker threads [default: one per core]. Results do not depend on it.
+    /// Worker threads [default: one per core]: up to N cells run at once
+    /// (as many as three quarters of the free memory holds at the cells'
+    /// `evaluation.memory_budget_mib`), each also in parallel inside.
+    /// Results do not depend on it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
     threads: Option<u16>,
     /// Print no table and no progress bar.

@@ -1,7 +1,8 @@
 //! The terminal progress display of `rmures run`: one bar over the whole
-//! sweep (cells done, cells reused, ETA) and one for the cell in flight
+//! sweep (cells done, cells reused, ETA) and one for each cell in flight
 //! (a learner's training epochs, then its Monte Carlo episodes; a spinner
-//! while a planner plans).
+//! while a planner plans). Several cells run at once on several threads,
+//! so a cell's bar comes and goes with it.
 //!
 //! Hidden when asked to be quiet and when standard error is not a terminal
 //! (a batch job's log gets no control characters).
@@ -9,14 +10,17 @@
 use crate::config::Cell;
 use crate::runner::{CellResult, RunObserver};
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::collections::HashMap;
 use std::io::IsTerminal;
+use std::sync::Mutex;
 use std::time::Duration;
 
-/// Both bars.
+/// The sweep's bar and the bars of the cells in flight.
 pub struct Progress {
     multi: MultiProgress,
     sweep: ProgressBar,
-    cell: ProgressBar,
+    /// By cell index.
+    cells: Mutex<HashMap<usize, ProgressBar>>,
 }
 
 fn style(template: &str) -> ProgressStyle {
@@ -36,9 +40,11 @@ impl Progress {
         sweep.set_style(style(
             "[{elapsed_precise}] {bar:30} {pos}/{len} cells{msg}, ETA {eta}",
         ));
-        let cell = multi.add(ProgressBar::new(0));
-        cell.set_style(style("{spinner} {prefix} {msg}"));
-        Progress { multi, sweep, cell }
+        Progress {
+            multi,
+            sweep,
+            cells: Mutex::new(HashMap::new()),
+        }
     }
 
     /// True if nothing is drawn.
@@ -48,8 +54,17 @@ impl Progress {
 
     /// Removes the bars.
     pub fn finish(&self) {
-        self.cell.finish_and_clear();
+        for bar in self.cells.lock().expect("bars").drain().map(|(_, b)| b) {
+            bar.finish_and_clear();
+        }
         self.sweep.finish_and_clear();
+    }
+
+    /// `f` on the bar of `cell`, if it is in flight.
+    fn with_bar(&self, cell: &Cell, f: impl FnOnce(&ProgressBar)) {
+        if let Some(bar) = self.cells.lock().expect("bars").get(&cell.index) {
+            f(bar);
+        }
     }
 }
 
@@ -64,36 +79,45 @@ impl RunObserver for Progress {
         self.sweep.reset_eta();
     }
     fn cell_preparing(&self, cell: &Cell) {
-        self.cell
-            .set_style(style("{spinner} {prefix} {msg} [{elapsed}]"));
-        self.cell
-            .set_prefix(format!("cell {} {}", cell.index, cell.label()));
-        self.cell.set_message("training or planning");
-        self.cell.reset();
-        self.cell.enable_steady_tick(Duration::from_millis(200));
-    }
-    fn epochs_done(&self, _cell: &Cell, done: u64, total: u64) {
-        if self.cell.length() != Some(total) {
-            self.cell.disable_steady_tick();
-            self.cell.set_style(style(
-                "  {prefix} training {bar:20} {pos}/{len} epochs, ETA {eta}",
-            ));
-            self.cell.set_length(total);
+        let bar = self.multi.add(ProgressBar::new(0));
+        bar.set_style(style("{spinner} {prefix} {msg} [{elapsed}]"));
+        bar.set_prefix(format!("cell {} {}", cell.index, cell.label()));
+        bar.set_message("training or planning");
+        bar.enable_steady_tick(Duration::from_millis(200));
+        if let Some(old) = self.cells.lock().expect("bars").insert(cell.index, bar) {
+            old.finish_and_clear();
         }
-        self.cell.set_position(done);
     }
-    fn cell_started(&self, _cell: &Cell, episodes: u64) {
-        self.cell.disable_steady_tick();
-        self.cell.set_style(style(
-            "  {prefix} Monte Carlo {bar:20} {pos}/{len} episodes",
-        ));
-        self.cell.set_length(episodes);
-        self.cell.set_position(0);
+    fn epochs_done(&self, cell: &Cell, done: u64, total: u64) {
+        self.with_bar(cell, |bar| {
+            if bar.length() != Some(total) {
+                bar.disable_steady_tick();
+                bar.set_style(style(
+                    "  {prefix} training {bar:20} {pos}/{len} epochs, ETA {eta}",
+                ));
+                bar.set_length(total);
+            }
+            bar.set_position(done);
+        });
     }
-    fn episodes_done(&self, n: u64) {
-        self.cell.inc(n);
+    fn cell_started(&self, cell: &Cell, episodes: u64) {
+        self.with_bar(cell, |bar| {
+            bar.disable_steady_tick();
+            bar.set_style(style(
+                "  {prefix} Monte Carlo {bar:20} {pos}/{len} episodes",
+            ));
+            bar.set_length(episodes);
+            bar.set_position(0);
+        });
     }
-    fn cell_finished(&self, _cell: &Cell, _r: &CellResult) {
+    fn episodes_done(&self, cell: &Cell, n: u64) {
+        self.with_bar(cell, |bar| bar.inc(n));
+    }
+    fn cell_finished(&self, cell: &Cell, _r: &CellResult) {
+        if let Some(bar) = self.cells.lock().expect("bars").remove(&cell.index) {
+            bar.finish_and_clear();
+            self.multi.remove(&bar);
+        }
         self.sweep.inc(1);
     }
 }

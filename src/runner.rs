@@ -24,7 +24,8 @@ use std::time::Instant;
 /// How to run.
 #[derive(Debug, Clone, Default)]
 pub struct RunOptions {
-    /// Worker threads for the episodes (default: rayon's, one per core).
+    /// Worker threads (default: rayon's, one per core): for cells run at
+    /// once ([`cells_at_once`]) and for each cell's episodes.
     pub threads: Option<usize>,
     /// Bounds on exact evaluation.
     pub exact_limits: ExactLimits,
@@ -45,8 +46,8 @@ pub trait RunObserver: Sync {
     fn epochs_done(&self, _cell: &Cell, _done: u64, _total: u64) {}
     /// A cell's policy is ready; `episodes` Monte Carlo runs will follow.
     fn cell_started(&self, _cell: &Cell, _episodes: u64) {}
-    /// `n` more episodes are done.
-    fn episodes_done(&self, _n: u64) {}
+    /// `n` more of this cell's episodes are done.
+    fn episodes_done(&self, _cell: &Cell, _n: u64) {}
     /// A cell is done.
     fn cell_finished(&self, _cell: &Cell, _result: &CellResult) {}
 }
@@ -330,11 +331,19 @@ fn collect(
         runs.push(run);
         Ok(())
     })?;
+    // in sweep order, whichever finished first
+    runs.sort_by_key(|r| r.0.cell);
     Ok(RunOutput::from_runs(runs))
 }
 
-/// Runs `cells` one after the other (each in parallel inside) in a pool of
-/// `opts.threads`, checking `opts.cancel` before each.
+/// Runs `cells` in a pool of `opts.threads`, several at once (each in
+/// parallel inside too: its Monte Carlo episodes), checking `opts.cancel`
+/// before each. A cell's result depends on its own streams alone, so which
+/// cells run together changes no result; cells that share a trained model
+/// wait for the one training it ([`SharedPlanners::shared_value`]). `done`
+/// hears of each cell as it finishes, in any order; on an error no further
+/// cell starts, and the error of the first failing cell (in sweep order)
+/// is returned.
 fn drive(
     cells: &[&Cell],
     opts: &RunOptions,
@@ -347,17 +356,76 @@ fn drive(
         builder = builder.num_threads(t);
     }
     let pool = builder.build().context("cannot start worker threads")?;
-    pool.install(|| {
-        for &cell in cells {
-            opts.cancel.check()?;
-            obs.cell_preparing(cell);
-            let run =
-                each(cell).with_context(|| format!("cell {} ({})", cell.index, cell.label()))?;
-            obs.cell_finished(cell, &run.0);
-            done(cell, run)?;
+    let at_once = cells_at_once(cells, pool.current_num_threads(), available_mib());
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let done = std::sync::Mutex::new(done);
+    // the first failure in sweep order: (position in `cells`, error)
+    let failed = std::sync::Mutex::new(None::<(usize, anyhow::Error)>);
+    let fail = |i: usize, e: anyhow::Error| {
+        let mut f = failed.lock().expect("failure slot");
+        if f.as_ref().is_none_or(|(j, _)| i < *j) {
+            *f = Some((i, e));
         }
-        Ok(())
-    })
+    };
+    let worker = || loop {
+        if failed.lock().expect("failure slot").is_some() {
+            break;
+        }
+        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let Some(&cell) = cells.get(i) else { break };
+        if let Err(e) = opts.cancel.check() {
+            fail(i, e.into());
+            break;
+        }
+        obs.cell_preparing(cell);
+        let run = each(cell).with_context(|| format!("cell {} ({})", cell.index, cell.label()));
+        let kept = run.and_then(|run| {
+            obs.cell_finished(cell, &run.0);
+            let mut done = done.lock().expect("cell sink");
+            (*done)(cell, run)
+        });
+        if let Err(e) = kept {
+            fail(i, e);
+        }
+    };
+    pool.install(|| {
+        rayon::scope(|sc| {
+            for _ in 1..at_once {
+                sc.spawn(|_| worker());
+            }
+            worker();
+        })
+    });
+    match failed.into_inner().expect("failure slot") {
+        Some((_, e)) => Err(e),
+        None => Ok(()),
+    }
+}
+
+/// How many of `cells` run at once on `threads` threads: at most one per
+/// thread, and no more than three quarters of the memory available
+/// (`available_mib`; one at a time when it is not known) can hold at the
+/// largest `evaluation.memory_budget_mib` of them, the most one cell's
+/// exact tables and planners' tables may take. It decides only what runs
+/// together, never a result.
+pub fn cells_at_once(cells: &[&Cell], threads: usize, available_mib: Option<u64>) -> usize {
+    let budget = cells
+        .iter()
+        .map(|c| c.raw.evaluation.memory_budget_mib())
+        .max()
+        .unwrap_or(1)
+        .max(1);
+    let by_memory = available_mib.map_or(1, |m| (m / 4 * 3 / budget).max(1));
+    threads.min(cells.len()).min(by_memory as usize).max(1)
+}
+
+/// The memory available to new work (`MemAvailable` of /proc/meminfo), in
+/// MiB; `None` where it cannot be read.
+fn available_mib() -> Option<u64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024)
 }
 
 /// Runs one cell (in the current rayon pool); `planners` holds the
@@ -418,7 +486,7 @@ pub fn evaluate_cell(
 
     let t1 = Instant::now();
     let totals = montecarlo::evaluate(s, &prepared.policy, raw.seed, cell.key, runs, &|n| {
-        obs.episodes_done(n)
+        obs.episodes_done(cell, n)
     })?;
     let mc_seconds = t1.elapsed().as_secs_f64();
     tracing::info!(

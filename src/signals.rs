@@ -2,7 +2,7 @@
 //! and make sure the process stops promptly.
 //!
 //! A finished cell is on disk the moment it is done, so stopping loses at
-//! most the cell in flight. On the first signal the flag is raised (the
+//! most the cells in flight. On the first signal the flag is raised (the
 //! runner stops before its next cell); if the run has not ended by itself
 //! within the grace period (a long training cell is in flight), the process
 //! exits with `128 + signal` once no file is being renamed into place. A

@@ -78,3 +78,99 @@ fn closed_loop_planners_are_identical_across_thread_counts() {
     assert_eq!(one, json(y, 3), "1 vs 3 threads differ");
     assert!(one.contains("adaptive_planner") && one.contains("exact_resiliency_score"));
 }
+
+/// Cells run several at once on several threads: a sweep of planners,
+/// failure-blind learners that share one training per team, and learners
+/// that train per cell gives the bytes of one cell after the other, and the
+/// cells of a shared training wait for the one training it.
+#[test]
+fn cells_run_at_once_give_the_bytes_of_cells_run_one_by_one() {
+    let y = "name: at-once\nseed: 2\ngraph: {grid: {width: 3, height: 3}}\nrobots: {count: 2}\ntarget: {start: uniform}\nfailure: {predeployment: 0.2}\nhorizon: 8\nalgorithm: random_walk\nevaluation: {runs: 400, memory_budget_mib: 64}\nsweep:\n  algorithm: [{ce_pg: {epochs: 120}}, {v2dn: {epochs: 120}}, fhpe, {resilient_planner: {window: 2}}]\n  failure.predeployment: [0.1, 0.2, 0.3]\n";
+    let one = json(y, 1);
+    assert_eq!(one, json(y, 2), "1 vs 2 threads differ");
+    assert_eq!(one, json(y, 4), "1 vs 4 threads differ");
+}
+
+/// A value several cells share is made once, even when they ask at once,
+/// and values of other keys are made meanwhile.
+#[test]
+fn a_shared_value_is_made_once_however_many_cells_ask_at_once() {
+    use rayon::prelude::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let reg = rmures::algo::SharedPlanners::default();
+    let (made, inside, most_inside) = (
+        AtomicUsize::new(0),
+        AtomicUsize::new(0),
+        AtomicUsize::new(0),
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(4)
+        .build()
+        .unwrap();
+    let got: Vec<u64> = pool.install(|| {
+        (0..32u64)
+            .into_par_iter()
+            .map(|i| {
+                *reg.shared_value(format!("key {}", i % 3), || {
+                    made.fetch_add(1, Ordering::SeqCst);
+                    let now = inside.fetch_add(1, Ordering::SeqCst) + 1;
+                    most_inside.fetch_max(now, Ordering::SeqCst);
+                    std::thread::sleep(std::time::Duration::from_millis(50));
+                    inside.fetch_sub(1, Ordering::SeqCst);
+                    10 + i % 3
+                })
+            })
+            .collect()
+    });
+    assert_eq!(made.load(Ordering::SeqCst), 3);
+    // the registry is not locked while a value is made
+    assert!(
+        most_inside.load(Ordering::SeqCst) >= 2,
+        "made one at a time"
+    );
+    assert!(got.iter().enumerate().all(|(i, &v)| v == 10 + i as u64 % 3));
+}
+
+/// How many cells run at once: one per thread, no more than the cells, and
+/// no more than three quarters of the free memory holds at the largest
+/// cell budget (one when the free memory is unknown).
+#[test]
+fn cells_at_once_respect_threads_cells_and_memory() {
+    use rmures::runner::cells_at_once;
+    let exp = load("graph: museum\nrobots: {count: 2}\nalgorithm: random_walk\nevaluation: {runs: 10, memory_budget_mib: 1000}\nsweep:\n  seed: [1, 2, 3, 4, 5]\n");
+    let cells: Vec<_> = exp.cells.iter().collect();
+    assert_eq!(cells_at_once(&cells, 8, Some(1 << 20)), 5);
+    assert_eq!(cells_at_once(&cells, 2, Some(1 << 20)), 2);
+    assert_eq!(cells_at_once(&cells, 8, Some(3000)), 2);
+    assert_eq!(cells_at_once(&cells, 8, Some(100)), 1);
+    assert_eq!(cells_at_once(&cells, 8, None), 1);
+    assert_eq!(cells_at_once(&cells[..0], 8, Some(1 << 20)), 1);
+}
+
+/// With two threads two cells are in flight at once (a cell begins before
+/// the one begun before it ends).
+#[test]
+fn two_threads_run_two_cells_at_once() {
+    use rmures::config::Cell;
+    use rmures::runner::{CellResult, RunObserver};
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    #[derive(Default)]
+    struct InFlight(AtomicUsize, AtomicUsize);
+    impl RunObserver for InFlight {
+        fn cell_preparing(&self, _c: &Cell) {
+            let now = self.0.fetch_add(1, Ordering::SeqCst) + 1;
+            self.1.fetch_max(now, Ordering::SeqCst);
+        }
+        fn cell_finished(&self, _c: &Cell, _r: &CellResult) {
+            self.0.fetch_sub(1, Ordering::SeqCst);
+        }
+    }
+    let exp = load("graph: museum\nrobots: {count: 2}\nalgorithm: {v2dn: {epochs: 1500}}\nevaluation: {runs: 50, memory_budget_mib: 64}\nsweep:\n  seed: [1, 2, 3, 4]\n");
+    let seen = InFlight::default();
+    let opts = RunOptions {
+        threads: Some(2),
+        ..Default::default()
+    };
+    runner::run(&exp, &opts, &seen).unwrap();
+    assert_eq!(seen.1.load(Ordering::SeqCst), 2);
+}

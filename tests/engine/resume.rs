@@ -72,51 +72,71 @@ impl RunObserver for StopAfter {
     }
 }
 
+/// Cut after two cells and resumed: the same bytes as a run never cut. On
+/// one thread exactly the two finished cells are kept; on two, cells run
+/// at once and the ones in flight when the cut comes finish and are kept too.
 #[test]
 fn an_interrupted_run_resumes_to_the_same_bytes() {
-    for (name, yaml) in [("fixed", EXP), ("learner", LEARNER)] {
-        let exp = load(yaml);
-        let want = plain(&exp, &scratch(&format!("{name}-plain")));
-        let dir = scratch(&format!("{name}-cut"));
-        let stop = StopAfter {
-            after: 2,
-            done: AtomicUsize::new(0),
-            opts: RunOptions::default(),
-        };
-        let e = DirRun::open(&dir, &exp, &DirOptions::default())
-            .unwrap()
-            .run(&stop.opts, &stop)
-            .unwrap_err();
-        assert_eq!(
-            e.downcast_ref::<Interrupted>().map(|i| i.signal),
-            Some(rmures::cancel::SIGINT),
-            "{e:#}"
-        );
-        assert!(
-            !dir.join("results.json").exists(),
-            "results of an unfinished run"
-        );
-        let run = DirRun::open(&dir, &exp, &DirOptions::default()).unwrap();
-        assert_eq!(run.opening(), &Opening::Resumed);
-        assert_eq!(run.reused(), 2);
-        let done = run.run(&RunOptions::default(), &()).unwrap();
-        assert_eq!(
-            (done.reused, done.ran, done.complete()),
-            (2, exp.cells.len() - 2, true)
-        );
-        assert_eq!(
-            files(&dir),
-            want,
-            "{name}: resumed run differs from a plain run"
-        );
-        // the reused rows read back to the same values, so the table marks them
-        assert!(done.output.timings[..2].iter().all(|t| t.reused));
-        assert!(report::table(&done.output)
-            .contains("reused from an earlier run of this directory: 2 of"));
-        // once complete, a rerun reuses everything and writes the same bytes
-        let again = run_dir(&dir, &exp, &DirOptions::default(), &RunOptions::default()).unwrap();
-        assert_eq!(again.reused, exp.cells.len());
-        assert_eq!(files(&dir), want);
+    for threads in [1, 2] {
+        // more cells than can be in flight when the cut comes
+        let learners = LEARNER.replace("seed: [1, 2, 3]", "seed: [1, 2, 3, 4, 5]");
+        for (name, yaml) in [("fixed", EXP), ("learner", learners.as_str())] {
+            let exp = load(yaml);
+            let want = plain(&exp, &scratch(&format!("{name}-plain-{threads}")));
+            let dir = scratch(&format!("{name}-cut-{threads}"));
+            let stop = StopAfter {
+                after: 2,
+                done: AtomicUsize::new(0),
+                opts: RunOptions {
+                    threads: Some(threads),
+                    ..Default::default()
+                },
+            };
+            let e = DirRun::open(&dir, &exp, &DirOptions::default())
+                .unwrap()
+                .run(&stop.opts, &stop)
+                .unwrap_err();
+            assert_eq!(
+                e.downcast_ref::<Interrupted>().map(|i| i.signal),
+                Some(rmures::cancel::SIGINT),
+                "{e:#}"
+            );
+            assert!(
+                !dir.join("results.json").exists(),
+                "results of an unfinished run"
+            );
+            let run = DirRun::open(&dir, &exp, &DirOptions::default()).unwrap();
+            assert_eq!(run.opening(), &Opening::Resumed);
+            let reused = run.reused();
+            if threads == 1 {
+                assert_eq!(reused, 2);
+            } else {
+                assert!((2..=threads + 1).contains(&reused), "{reused} reused");
+            }
+            let done = run.run(&RunOptions::default(), &()).unwrap();
+            assert_eq!(
+                (done.reused, done.ran, done.complete()),
+                (reused, exp.cells.len() - reused, true)
+            );
+            assert_eq!(
+                files(&dir),
+                want,
+                "{name}, {threads} threads: resumed run differs from a plain run"
+            );
+            // the reused rows read back to the same values, so the table marks them
+            assert_eq!(
+                done.output.timings.iter().filter(|t| t.reused).count(),
+                reused
+            );
+            assert!(report::table(&done.output).contains(&format!(
+                "reused from an earlier run of this directory: {reused} of"
+            )));
+            // once complete, a rerun reuses everything and writes the same bytes
+            let again =
+                run_dir(&dir, &exp, &DirOptions::default(), &RunOptions::default()).unwrap();
+            assert_eq!(again.reused, exp.cells.len());
+            assert_eq!(files(&dir), want);
+        }
     }
 }
 

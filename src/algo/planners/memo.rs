@@ -238,21 +238,29 @@ impl SharedPlanners {
     }
 
     /// The value registered under `key`, made by `make` on first use (a
-    /// trained model that several cells share). `make` runs with the
-    /// registry locked: cells run one after the other, so nothing waits
-    /// that would not wait anyway.
+    /// trained model that several cells share). The registry is locked
+    /// only to find the key's slot: cells that run at once make values of
+    /// different keys at the same time, and a cell asking for a value that
+    /// another is making waits for it (it is made once).
     pub fn shared_value<T: Send + Sync + 'static>(
         &self,
         key: String,
         make: impl FnOnce() -> T,
     ) -> Arc<T> {
-        let mut reg = self.0.lock().expect("planner registry");
-        if let Some(v) = reg.get(&key).and_then(|a| a.clone().downcast::<T>().ok()) {
-            return v;
+        let slot = {
+            let mut reg = self.0.lock().expect("planner registry");
+            let any = reg
+                .entry(key)
+                .or_insert_with(|| -> Arc<dyn Any + Send + Sync> {
+                    Arc::new(OnceLock::<Arc<T>>::new())
+                });
+            any.clone().downcast::<OnceLock<Arc<T>>>()
+        };
+        match slot {
+            Ok(slot) => slot.get_or_init(|| Arc::new(make())).clone(),
+            // a key registered with another type: not shared
+            Err(_) => Arc::new(make()),
         }
-        let v = Arc::new(make());
-        reg.insert(key, v.clone());
-        v
     }
 }
 
