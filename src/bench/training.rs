@@ -184,7 +184,7 @@ pub fn report(epochs: u64) -> anyhow::Result<String> {
     out += &format!(
         "projected learners' half of Tables II + III at paper scale (30000 epochs{}; both readings, 3 seeds; \
          v2dn and vdn train per cell: {CELLS_X_SEEDS} trainings each, the others once per graph, team and seed: \
-         {SHARED_TRAININGS}), every training at this N = 5 cell's cost: {:.0} CPU-min, {:.0} min on 2 cores\n",
+         {SHARED_TRAININGS}), every training at this N = 5 cell's cost: {:.0} CPU-min, {:.0} min on 2 cores (two cells at once)\n",
         if epochs == 30_000 {
             String::new()
         } else {
