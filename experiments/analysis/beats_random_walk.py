@@ -29,7 +29,10 @@ def failure_label(c):
     if isinstance(c["rho_exec"], (int, float)) and c["rho_exec"] == 0:
         return f"pre {c['rho_pre']:g}"
     if c["rho_exec"] is None:
-        schedule = c["sweep"].get("failure", {}).get("in_execution", {}).get("schedule")
+        # results.json names the schedule; older rows only in the sweep
+        schedule = c.get("failure_schedule") or c["sweep"].get("failure", {}).get(
+            "in_execution", {}
+        ).get("schedule")
         return f"schedule {schedule}"
     return f"exec {c['rho_exec']:g}"
 
