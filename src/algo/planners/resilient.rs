@@ -490,8 +490,8 @@ fn best_polished(
         let Some(mut plan) = plan else { continue };
         polish(s, &mut plan, p.polish_evaluations, stats);
         let v = e(&plan);
-        // `<=` keeps the earlier of two equal plans (the final one is last)
-        if v.is_finite() && v <= best.0 && (kept.is_none() || v < best.0) {
+        // least `E[T]`, then the earliest stage (stages order as they run)
+        if v.is_finite() && (v, stage) < best {
             best = (v, stage);
             kept = Some(plan);
         }
