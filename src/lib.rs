@@ -23,7 +23,8 @@
 //!   the moment it is done and resume after an interruption ([`cancel`],
 //!   [`signals`]), with a progress display ([`progress`]);
 //! - [`shard`], [`merge`], [`slurm`]: a sweep split into shards, on one
-//!   machine or as a SLURM job array, merged into the same bytes.
+//!   machine or as a SLURM job array, merged into the same bytes;
+//! - [`sysinfo`]: free memory, peak memory and CPU time from /proc.
 //!
 //! ```
 //! let yaml = r#"
@@ -72,4 +73,5 @@ pub mod signals;
 pub mod sim;
 pub mod slurm;
 pub mod store;
+pub mod sysinfo;
 pub mod tagged;

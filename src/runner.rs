@@ -356,7 +356,11 @@ fn drive(
         builder = builder.num_threads(t);
     }
     let pool = builder.build().context("cannot start worker threads")?;
-    let at_once = cells_at_once(cells, pool.current_num_threads(), available_mib());
+    let at_once = cells_at_once(
+        cells,
+        pool.current_num_threads(),
+        crate::sysinfo::available_mib(),
+    );
     let next = std::sync::atomic::AtomicUsize::new(0);
     let done = std::sync::Mutex::new(done);
     // the first failure in sweep order: (position in `cells`, error)
@@ -417,15 +421,6 @@ pub fn cells_at_once(cells: &[&Cell], threads: usize, available_mib: Option<u64>
         .max(1);
     let by_memory = available_mib.map_or(1, |m| (m / 4 * 3 / budget).max(1));
     threads.min(cells.len()).min(by_memory as usize).max(1)
-}
-
-/// The memory available to new work (`MemAvailable` of /proc/meminfo), in
-/// MiB; `None` where it cannot be read.
-fn available_mib() -> Option<u64> {
-    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib / 1024)
 }
 
 /// Runs one cell (in the current rayon pool); `planners` holds the

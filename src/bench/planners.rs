@@ -10,6 +10,7 @@ use crate::algo::planners::resilient::{plan, ResilientPlannerParams};
 use crate::exact::{self, ExactLimits};
 use crate::model::FailureModel;
 use crate::policy::ControllerFactory;
+use crate::sysinfo::{peak_rss_mib, reset_peak, thread_cpu_seconds};
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -60,13 +61,11 @@ pub fn report(robots: usize) -> anyhow::Result<String> {
                 guided_kicks: 500,
                 ..ResilientPlannerParams::default()
             };
-            let c0 = super::training::thread_cpu_seconds();
+            let c0 = thread_cpu_seconds();
             let t = Instant::now();
             let (p, st) = plan(&s, &thorough);
             let secs = t.elapsed().as_secs_f64();
-            let cpu = c0
-                .zip(super::training::thread_cpu_seconds())
-                .map_or(secs, |(a, b)| b - a);
+            let cpu = c0.zip(thread_cpu_seconds()).map_or(secs, |(a, b)| b - a);
             let ex = exact::evaluate(&s, &p, &ExactLimits::default())?;
             let _ = writeln!(
                 out,
@@ -146,21 +145,6 @@ fn milp_report(s: &crate::model::Scenario, out: &mut String) {
             );
         }
     }
-}
-
-/// Peak resident memory of this process since the last [`reset_peak`], in
-/// MiB (`VmHWM` of /proc/self/status; `None` off Linux).
-pub fn peak_mib() -> Option<f64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb / 1024.0)
-}
-
-/// Resets the peak [`peak_mib`] reports to the current resident size
-/// (writing 5 to /proc/self/clear_refs; a no-op where that is refused).
-pub fn reset_peak() {
-    let _ = std::fs::write("/proc/self/clear_refs", "5");
 }
 
 /// One scale cell: a graph, a team size, a failure model and the Monte
@@ -254,7 +238,7 @@ pub fn scale_report(sizes: &[usize]) -> anyhow::Result<String> {
                     timing.prepare_seconds,
                     timing.exact_seconds,
                     timing.monte_carlo_seconds,
-                    peak_mib().map_or("?".into(), |m| format!("{m:.0}")),
+                    peak_rss_mib().map_or("?".into(), |m| format!("{m:.0}")),
                     j["resiliency_score"].as_f64().unwrap_or(f64::NAN),
                     j["ci95_half_width"].as_f64().unwrap_or(f64::NAN)
                         / j["t_max"].as_f64().unwrap_or(f64::NAN),

@@ -14,6 +14,7 @@ use crate::algo::learners::vdn::{LearnerParams, Trainer};
 use crate::algo::PrepareContext;
 use crate::model::{ExecFailures, FailedRobots, FailureModel, Scenario};
 use crate::nn::TeamMixer;
+use crate::sysinfo::{peak_rss_mib, thread_cpu_seconds};
 use std::time::Instant;
 
 /// One learner's measured training.
@@ -59,27 +60,6 @@ fn categorical<K: Kind>(
     ctx: &PrepareContext,
 ) -> TrainingLog {
     CategoricalTrainer::new(s, p, ctx, 0).train().log
-}
-
-/// This thread's user + system CPU time in seconds (Linux
-/// `/proc/thread-self/stat`, clock ticks of 1/100 s), so that a busy
-/// machine does not inflate the figures; `None` elsewhere.
-pub fn thread_cpu_seconds() -> Option<f64> {
-    let stat = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
-    // the fields after the parenthesised command name; utime, stime are the 12th and 13th
-    let rest = &stat[stat.rfind(')')? + 2..];
-    let f: Vec<&str> = rest.split_whitespace().collect();
-    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
-    Some(ticks / 100.0)
-}
-
-/// The peak resident memory of this process so far (`VmHWM`), in MiB, where
-/// the system reports it.
-pub fn peak_rss_mib() -> Option<f64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib / 1024.0)
 }
 
 /// Training throughput on MUSEUM (5 robots at depot 1, pre-deployment

@@ -148,24 +148,36 @@ fn cells_at_once_respect_threads_cells_and_memory() {
 }
 
 /// With two threads two cells are in flight at once (a cell begins before
-/// the one begun before it ends).
+/// the one begun before it ends). The first cell waits (up to 60 s) for a
+/// second to begin, so the test does not depend on how the OS schedules the
+/// pool's threads on a loaded machine; a runner that ran one cell at a time
+/// would keep it waiting and fail.
 #[test]
 fn two_threads_run_two_cells_at_once() {
     use rmures::config::Cell;
     use rmures::runner::{CellResult, RunObserver};
     use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::time::{Duration, Instant};
     #[derive(Default)]
-    struct InFlight(AtomicUsize, AtomicUsize);
+    struct InFlight(AtomicUsize, AtomicUsize, AtomicUsize);
     impl RunObserver for InFlight {
         fn cell_preparing(&self, _c: &Cell) {
             let now = self.0.fetch_add(1, Ordering::SeqCst) + 1;
             self.1.fetch_max(now, Ordering::SeqCst);
+            let first = self.2.fetch_add(1, Ordering::SeqCst) == 0;
+            let t0 = Instant::now();
+            while first
+                && self.1.load(Ordering::SeqCst) < 2
+                && t0.elapsed() < Duration::from_secs(60)
+            {
+                std::thread::sleep(Duration::from_millis(5));
+            }
         }
         fn cell_finished(&self, _c: &Cell, _r: &CellResult) {
             self.0.fetch_sub(1, Ordering::SeqCst);
         }
     }
-    let exp = load("graph: museum\nrobots: {count: 2}\nalgorithm: {v2dn: {epochs: 1500}}\nevaluation: {runs: 50, memory_budget_mib: 64}\nsweep:\n  seed: [1, 2, 3, 4]\n");
+    let exp = load("graph: museum\nrobots: {count: 2}\nalgorithm: {v2dn: {epochs: 300}}\nevaluation: {runs: 50, memory_budget_mib: 64}\nsweep:\n  seed: [1, 2, 3, 4]\n");
     let seen = InFlight::default();
     let opts = RunOptions {
         threads: Some(2),
