@@ -651,11 +651,56 @@ super::simd::avx2_dispatch!(
     }
 );
 
+/// The indices of the active units (`act_u > 0`) of `chunk` (at most
+/// [`UNIT_BLOCK`] units), in order, written into `idx` without a branch per
+/// unit: ReLU patterns defeat branch prediction, and the loops over the
+/// active units then run branch-free.
+#[inline(always)]
+fn active_units<'i>(chunk: &[f64], idx: &'i mut [u16; UNIT_BLOCK]) -> &'i [u16] {
+    let mut m = 0;
+    for (u, &a) in chunk.iter().enumerate() {
+        idx[m] = u as u16;
+        m += usize::from(a > 0.0);
+    }
+    &idx[..m]
+}
+
+/// Units per block of [`active_units`] (a stack buffer; larger layers run
+/// block after block).
+const UNIT_BLOCK: usize = 256;
+
+/// The paper's atom count (`pd_fac`, `drl_searcher`), whose second layer
+/// keeps its sums in registers ([`second_layer_fixed`]).
+const PAPER_ATOMS: usize = 51;
+
+/// [`second_layer`] for `O` outputs known at compile time: the `O` sums
+/// stay in registers across the units instead of being loaded and stored
+/// for every unit.
+#[inline(always)]
+fn second_layer_fixed<const O: usize>(w2: &[f64], b2: &[f64], act: &[f64], out: &mut [f64]) {
+    let mut acc: [f64; O] = b2[..O].try_into().expect("O biases");
+    let mut idx = [0; UNIT_BLOCK];
+    for (at, chunk) in (0..).step_by(UNIT_BLOCK).zip(act.chunks(UNIT_BLOCK)) {
+        for &u in active_units(chunk, &mut idx) {
+            let u = at + usize::from(u);
+            let a = act[u];
+            let row: &[f64; O] = w2[u * O..(u + 1) * O].try_into().expect("a row of O");
+            for (x, &w) in acc.iter_mut().zip(row) {
+                *x += a * w;
+            }
+        }
+    }
+    out[..O].copy_from_slice(&acc);
+}
+
 super::simd::avx2_dispatch!(
     /// `out = b2 + W2 act` for the unit-major `W2` (one row of `out.len()`
     /// weights per hidden unit), adding the rows of the active units
     /// (`act_u > 0`) in unit order: contiguous, vectorisable, and the same
-    /// sum on every machine.
+    /// sum on every machine. The active units are listed first
+    /// ([`active_units`]), so the adding runs without a branch per unit;
+    /// each sum receives the same additions in the same order as a loop
+    /// over the units that skips the inactive ones.
     fn second_layer / second_layer_body(
         w2: &[f64],
         b2: &[f64],
@@ -663,9 +708,15 @@ super::simd::avx2_dispatch!(
         out: &mut [f64],
     ) {
         let o = out.len();
+        if o == PAPER_ATOMS {
+            return second_layer_fixed::<PAPER_ATOMS>(w2, b2, act, out);
+        }
         out.copy_from_slice(&b2[..o]);
-        for (u, &a) in act.iter().enumerate() {
-            if a > 0.0 {
+        let mut idx = [0; UNIT_BLOCK];
+        for (at, chunk) in (0..).step_by(UNIT_BLOCK).zip(act.chunks(UNIT_BLOCK)) {
+            for &u in active_units(chunk, &mut idx) {
+                let u = at + usize::from(u);
+                let a = act[u];
                 for (x, &w) in out.iter_mut().zip(&w2[u * o..(u + 1) * o]) {
                     *x += a * w;
                 }
@@ -678,7 +729,10 @@ super::simd::avx2_dispatch!(
     /// The backward pass of [`second_layer`] from the pre-activations `pre`
     /// and the output gradient `go`: `dW2 += go act^T` into `gw2` and
     /// `dpre_u = sum_k go_k W2[u, k]` (in output order) for every active
-    /// unit (`dpre` is zero elsewhere on entry).
+    /// unit (`dpre` is zero elsewhere on entry). The active units are
+    /// listed first and their sums run four units side by side: each is
+    /// still one chain in output order (the same bits), but the CPU
+    /// overlaps four chains instead of waiting on one.
     fn second_layer_backward / second_layer_backward_body(
         w2: &[f64],
         pre: &[f64],
@@ -687,12 +741,34 @@ super::simd::avx2_dispatch!(
         dpre: &mut [f64],
     ) {
         let o = go.len();
-        for (u, &a) in pre.iter().enumerate() {
-            if a > 0.0 {
-                let at = u * o;
-                let mut d = 0.0;
-                for ((gw, &w), &g) in gw2[at..at + o].iter_mut().zip(&w2[at..at + o]).zip(go) {
+        let mut idx = [0; UNIT_BLOCK];
+        for (at, chunk) in (0..).step_by(UNIT_BLOCK).zip(pre.chunks(UNIT_BLOCK)) {
+            let units = active_units(chunk, &mut idx);
+            for &u in units {
+                let u = at + usize::from(u);
+                let a = pre[u];
+                for (gw, &g) in gw2[u * o..(u + 1) * o].iter_mut().zip(go) {
                     *gw += g * a;
+                }
+            }
+            let mut quads = units.chunks_exact(4);
+            for q in quads.by_ref() {
+                let u: [usize; 4] = std::array::from_fn(|i| at + usize::from(q[i]));
+                let rows: [&[f64]; 4] = u.map(|u| &w2[u * o..(u + 1) * o]);
+                let mut d = [0.0; 4];
+                for (k, &g) in go.iter().enumerate() {
+                    for i in 0..4 {
+                        d[i] += g * rows[i][k];
+                    }
+                }
+                for i in 0..4 {
+                    dpre[u[i]] = d[i];
+                }
+            }
+            for &u in quads.remainder() {
+                let u = at + usize::from(u);
+                let mut d = 0.0;
+                for (&w, &g) in w2[u * o..(u + 1) * o].iter().zip(go) {
                     d += g * w;
                 }
                 dpre[u] = d;
@@ -801,13 +877,51 @@ pub(crate) mod tests {
         }
     }
 
+    /// The second layer as a plain loop over the units that skips the
+    /// inactive ones: the sums [`second_layer`] must reproduce bit for bit.
+    fn second_layer_reference(w2: &[f64], b2: &[f64], act: &[f64], out: &mut [f64]) {
+        let o = out.len();
+        out.copy_from_slice(&b2[..o]);
+        for (u, &a) in act.iter().enumerate() {
+            if a > 0.0 {
+                for (x, &w) in out.iter_mut().zip(&w2[u * o..(u + 1) * o]) {
+                    *x += a * w;
+                }
+            }
+        }
+    }
+
+    /// [`second_layer_backward`] as a plain loop, unit after unit.
+    fn second_layer_backward_reference(
+        w2: &[f64],
+        pre: &[f64],
+        go: &[f64],
+        gw2: &mut [f64],
+        dpre: &mut [f64],
+    ) {
+        let o = go.len();
+        for (u, &a) in pre.iter().enumerate() {
+            if a > 0.0 {
+                let at = u * o;
+                let mut d = 0.0;
+                for ((gw, &w), &g) in gw2[at..at + o].iter_mut().zip(&w2[at..at + o]).zip(go) {
+                    *gw += g * a;
+                    d += g * w;
+                }
+                dpre[u] = d;
+            }
+        }
+    }
+
     proptest! {
-        /// The AVX2 copies of the second layer's loops give the same bits
-        /// as the portable ones (on a CPU without AVX2 both are portable).
+        /// The second layer's loops (the AVX2 copy, the portable one, and
+        /// the register-held sums of the paper's 51 atoms) give the bits of
+        /// a plain loop over the active units, for hidden sizes beyond one
+        /// block of units too.
         #[test]
-        fn avx2_second_layer_is_bit_identical_to_the_portable_one(
-            hidden in 1usize..70,
-            output in 1usize..60,
+        fn second_layer_loops_are_bit_identical_to_the_plain_loop(
+            hidden in prop_oneof![1usize..70, 250usize..600],
+            output in prop_oneof![1usize..60, Just(PAPER_ATOMS)],
             seed in any::<u64>(),
         ) {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -815,16 +929,23 @@ pub(crate) mod tests {
                 (0..len).map(|_| crate::rng::unit_f64(&mut rng) * 2.0 - 1.0).collect()
             };
             let (w2, b2, act, go) = (v(hidden * output), v(output), v(hidden), v(output));
-            let (mut a, mut b) = (vec![0.0; output], vec![0.0; output]);
-            second_layer(&w2, &b2, &act, &mut a);
-            second_layer_body(&w2, &b2, &act, &mut b);
-            prop_assert_eq!(a.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), b.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
-            let (mut ga, mut gb) = (v(hidden * output), Vec::new());
-            gb.clone_from(&ga);
-            let (mut da, mut db) = (vec![0.0; hidden], vec![0.0; hidden]);
-            second_layer_backward(&w2, &act, &go, &mut ga, &mut da);
-            second_layer_backward_body(&w2, &act, &go, &mut gb, &mut db);
-            prop_assert_eq!(ga.iter().chain(&da).map(|x| x.to_bits()).collect::<Vec<_>>(), gb.iter().chain(&db).map(|x| x.to_bits()).collect::<Vec<_>>());
+            let bits = |x: &[f64]| x.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            let mut want = vec![0.0; output];
+            second_layer_reference(&w2, &b2, &act, &mut want);
+            for f in [second_layer, second_layer_body] {
+                let mut got = vec![0.0; output];
+                f(&w2, &b2, &act, &mut got);
+                prop_assert_eq!(bits(&got), bits(&want));
+            }
+            let g0 = v(hidden * output);
+            let (mut gw, mut dw) = (g0.clone(), vec![0.0; hidden]);
+            second_layer_backward_reference(&w2, &act, &go, &mut gw, &mut dw);
+            for f in [second_layer_backward, second_layer_backward_body] {
+                let (mut g, mut d) = (g0.clone(), vec![0.0; hidden]);
+                f(&w2, &act, &go, &mut g, &mut d);
+                prop_assert_eq!(bits(&g), bits(&gw));
+                prop_assert_eq!(bits(&d), bits(&dw));
+            }
         }
     }
 
