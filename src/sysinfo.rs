@@ -63,12 +63,20 @@ mod tests {
         std::hint::black_box(&v);
         let after = peak_rss_mib().expect("VmHWM");
         assert!(after >= 64.0, "peak {after} MiB");
-        let t0 = thread_cpu_seconds().expect("thread stat");
+        // busy work advances this thread's CPU time (within 10 s of wall time)
+        let (t0, wall) = (
+            thread_cpu_seconds().expect("thread stat"),
+            std::time::Instant::now(),
+        );
         let mut x = 0u64;
-        while thread_cpu_seconds().unwrap() < t0 + 0.02 {
+        while thread_cpu_seconds().unwrap() < t0 + 0.02 && wall.elapsed().as_secs() < 10 {
             x = std::hint::black_box(x.wrapping_mul(6364136223846793005).wrapping_add(1));
         }
-        assert!(thread_cpu_seconds().unwrap() >= t0 + 0.02);
+        let t1 = thread_cpu_seconds().unwrap();
+        assert!(
+            t1 >= t0 + 0.02,
+            "CPU time {t0} -> {t1} s in 10 s of busy work"
+        );
     }
 
     #[test]

@@ -657,6 +657,7 @@ super::simd::avx2_dispatch!(
 /// active units then run branch-free.
 #[inline(always)]
 fn active_units<'i>(chunk: &[f64], idx: &'i mut [u16; UNIT_BLOCK]) -> &'i [u16] {
+    debug_assert!(chunk.len() <= UNIT_BLOCK);
     let mut m = 0;
     for (u, &a) in chunk.iter().enumerate() {
         idx[m] = u as u16;
@@ -668,14 +669,17 @@ fn active_units<'i>(chunk: &[f64], idx: &'i mut [u16; UNIT_BLOCK]) -> &'i [u16] 
 /// Units per block of [`active_units`] (a stack buffer; larger layers run
 /// block after block).
 const UNIT_BLOCK: usize = 256;
+// the indices are `u16`
+const _: () = assert!(UNIT_BLOCK <= 1 << 16);
 
 /// The paper's atom count (`pd_fac`, `drl_searcher`), whose second layer
-/// keeps its sums in registers ([`second_layer_fixed`]).
+/// has its own loop ([`second_layer_fixed`]).
 const PAPER_ATOMS: usize = 51;
 
 /// [`second_layer`] for `O` outputs known at compile time: the `O` sums
-/// stay in registers across the units instead of being loaded and stored
-/// for every unit.
+/// are a local array, which the AVX2 copy keeps in registers across the
+/// units (51 sums in 13 of its 16) instead of loading and storing them for
+/// every unit.
 #[inline(always)]
 fn second_layer_fixed<const O: usize>(w2: &[f64], b2: &[f64], act: &[f64], out: &mut [f64]) {
     let mut acc: [f64; O] = b2[..O].try_into().expect("O biases");
@@ -920,7 +924,7 @@ pub(crate) mod tests {
         /// block of units too.
         #[test]
         fn second_layer_loops_are_bit_identical_to_the_plain_loop(
-            hidden in prop_oneof![1usize..70, 250usize..600],
+            hidden in prop_oneof![1usize..70, 250usize..600, Just(256), Just(257), Just(512)],
             output in prop_oneof![1usize..60, Just(PAPER_ATOMS)],
             seed in any::<u64>(),
         ) {
@@ -937,11 +941,12 @@ pub(crate) mod tests {
                 f(&w2, &b2, &act, &mut got);
                 prop_assert_eq!(bits(&got), bits(&want));
             }
-            let g0 = v(hidden * output);
-            let (mut gw, mut dw) = (g0.clone(), vec![0.0; hidden]);
+            // `dpre` starts non-zero, so writing its inactive units fails too
+            let (g0, d0) = (v(hidden * output), v(hidden));
+            let (mut gw, mut dw) = (g0.clone(), d0.clone());
             second_layer_backward_reference(&w2, &act, &go, &mut gw, &mut dw);
             for f in [second_layer_backward, second_layer_backward_body] {
-                let (mut g, mut d) = (g0.clone(), vec![0.0; hidden]);
+                let (mut g, mut d) = (g0.clone(), d0.clone());
                 f(&w2, &act, &go, &mut g, &mut d);
                 prop_assert_eq!(bits(&g), bits(&gw));
                 prop_assert_eq!(bits(&d), bits(&dw));

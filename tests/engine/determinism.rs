@@ -178,11 +178,19 @@ fn two_threads_run_two_cells_at_once() {
         }
     }
     let exp = load("graph: museum\nrobots: {count: 2}\nalgorithm: {v2dn: {epochs: 300}}\nevaluation: {runs: 50, memory_budget_mib: 64}\nsweep:\n  seed: [1, 2, 3, 4]\n");
+    // two cells run at once only where the free memory holds two of their
+    // budgets (64 MiB each, at most three quarters of what is free)
+    let cells: Vec<&Cell> = exp.cells.iter().collect();
+    let free = rmures::sysinfo::available_mib();
+    if runner::cells_at_once(&cells, 2, free) < 2 {
+        eprintln!("skipped: {free:?} MiB free holds one cell at a time");
+        return;
+    }
     let seen = InFlight::default();
     let opts = RunOptions {
         threads: Some(2),
         ..Default::default()
     };
     runner::run(&exp, &opts, &seen).unwrap();
-    assert_eq!(seen.1.load(Ordering::SeqCst), 2);
+    assert_eq!(seen.1.load(Ordering::SeqCst), 2, "two cells in flight");
 }
