@@ -415,13 +415,8 @@ impl Mlp {
         let (w1_end, b1_end, w2_end) = self.offsets();
         let w2 = &self.params[b1_end..w2_end];
         grad[w2_end] += go;
-        for u in 0..h {
-            grad[b1_end + u] += relu_term(pre[u], go);
-            dpre[u] = if pre[u] > 0.0 { go * w2[u] } else { 0.0 };
-        }
-        for (g, &d) in grad[w1_end..b1_end].iter_mut().zip(dpre.iter()) {
-            *g += d;
-        }
+        let (g_b1, g_w2) = grad[w1_end..w2_end].split_at_mut(h);
+        scalar_backward(&pre[..h], go, w2, g_w2, g_b1, &mut dpre[..h]);
     }
 
     /// Every output of the pass from the projection `z + input_column(j)`
@@ -619,6 +614,30 @@ fn relu_term(a: f64, w: f64) -> f64 {
         0.0
     }
 }
+
+super::simd::avx2_dispatch!(
+    /// The element-wise loops of [`Mlp::backward_scalar_from_pre`] over the
+    /// hidden units: `dW2_u += relu(pre_u) go`, `dpre_u = go w2_u` at
+    /// active units (0 elsewhere) and `db1_u += dpre_u`, one addition per
+    /// entry, as branch-free selects that the AVX2 copy runs four units
+    /// at a time (the same bits: nothing is summed across units).
+    fn scalar_backward / scalar_backward_body(
+        pre: &[f64],
+        go: f64,
+        w2: &[f64],
+        g_w2: &mut [f64],
+        g_b1: &mut [f64],
+        dpre: &mut [f64],
+    ) {
+        let units = pre.iter().zip(w2).zip(g_w2.iter_mut()).zip(g_b1.iter_mut());
+        for ((((&a, &w), gw), gb), d) in units.zip(dpre.iter_mut()) {
+            *gw += relu_term(a, go);
+            let x = if a > 0.0 { go * w } else { 0.0 };
+            *d = x;
+            *gb += x;
+        }
+    }
+);
 
 super::simd::avx2_dispatch!(
     /// The body of [`Mlp::scalar_from_projection_plus_each`]: the values of
@@ -914,6 +933,39 @@ pub(crate) mod tests {
                 }
                 dpre[u] = d;
             }
+        }
+    }
+
+    proptest! {
+        /// A scalar network's backward pass from its pre-activations (its
+        /// AVX2 loops) gives the bits of the plain loops over the units.
+        #[test]
+        fn scalar_backward_is_bit_identical_to_the_plain_loops(
+            hidden in 1usize..70,
+            seed in any::<u64>(),
+        ) {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let net = Mlp::new(6, hidden, 1, &mut rng);
+            let mut v = |len: usize| -> Vec<f64> {
+                (0..len).map(|_| crate::rng::unit_f64(&mut rng) * 2.0 - 1.0).collect()
+            };
+            let (pre, go, g0, d0) = (v(hidden), v(1)[0], v(net.num_params()), v(hidden));
+            let (w1_end, b1_end, w2_end) = net.offsets();
+            let w2 = &net.params()[b1_end..w2_end];
+            let (mut gw, mut dw) = (g0.clone(), d0.clone());
+            gw[w2_end] += go;
+            for u in 0..hidden {
+                gw[b1_end + u] += if pre[u] > 0.0 { pre[u] * go } else { 0.0 };
+                dw[u] = if pre[u] > 0.0 { go * w2[u] } else { 0.0 };
+            }
+            for (g, &d) in gw[w1_end..b1_end].iter_mut().zip(dw.iter()) {
+                *g += d;
+            }
+            let (mut g, mut d) = (g0, d0);
+            net.backward_scalar_from_pre(&pre, go, &mut g, &mut d);
+            let bits = |x: &[f64]| x.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            prop_assert_eq!(bits(&g), bits(&gw));
+            prop_assert_eq!(bits(&d), bits(&dw));
         }
     }
 
