@@ -60,6 +60,12 @@ impl Progress {
         self.sweep.finish_and_clear();
     }
 
+    /// Clears a cell's bar off the display.
+    fn retire(&self, bar: ProgressBar) {
+        bar.finish_and_clear();
+        self.multi.remove(&bar);
+    }
+
     /// `f` on the bar of `cell`, if it is in flight.
     fn with_bar(&self, cell: &Cell, f: impl FnOnce(&ProgressBar)) {
         if let Some(bar) = self.cells.lock().expect("bars").get(&cell.index) {
@@ -85,7 +91,7 @@ impl RunObserver for Progress {
         bar.set_message("training or planning");
         bar.enable_steady_tick(Duration::from_millis(200));
         if let Some(old) = self.cells.lock().expect("bars").insert(cell.index, bar) {
-            old.finish_and_clear();
+            self.retire(old);
         }
     }
     fn epochs_done(&self, cell: &Cell, done: u64, total: u64) {
@@ -114,9 +120,9 @@ impl RunObserver for Progress {
         self.with_bar(cell, |bar| bar.inc(n));
     }
     fn cell_finished(&self, cell: &Cell, _r: &CellResult) {
-        if let Some(bar) = self.cells.lock().expect("bars").remove(&cell.index) {
-            bar.finish_and_clear();
-            self.multi.remove(&bar);
+        let bar = self.cells.lock().expect("bars").remove(&cell.index);
+        if let Some(bar) = bar {
+            self.retire(bar);
         }
         self.sweep.inc(1);
     }

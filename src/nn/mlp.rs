@@ -889,7 +889,6 @@ pub(crate) mod tests {
                 skip.push(v);
                 skip_pre.extend(p);
             }
-            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             prop_assert_eq!(bits(&many), bits(&one));
             prop_assert_eq!(bits(&plain), bits(&one));
             prop_assert_eq!(bits(&many), bits(&skip));
@@ -898,6 +897,18 @@ pub(crate) mod tests {
             prop_assert_eq!(bits(&portable), bits(&many));
             prop_assert_eq!(bits(&portable_pre), bits(&many_pre));
         }
+    }
+
+    /// The bit patterns of `x`, to compare floating-point results exactly.
+    pub(crate) fn bits(x: &[f64]) -> Vec<u64> {
+        x.iter().map(|v| v.to_bits()).collect()
+    }
+
+    /// `len` numbers uniform in `[-1, 1)`.
+    fn symmetric(rng: &mut ChaCha8Rng, len: usize) -> Vec<f64> {
+        (0..len)
+            .map(|_| crate::rng::unit_f64(rng) * 2.0 - 1.0)
+            .collect()
     }
 
     /// The second layer as a plain loop over the units that skips the
@@ -946,9 +957,7 @@ pub(crate) mod tests {
         ) {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
             let net = Mlp::new(6, hidden, 1, &mut rng);
-            let mut v = |len: usize| -> Vec<f64> {
-                (0..len).map(|_| crate::rng::unit_f64(&mut rng) * 2.0 - 1.0).collect()
-            };
+            let mut v = |len: usize| symmetric(&mut rng, len);
             let (pre, go, g0, d0) = (v(hidden), v(1)[0], v(net.num_params()), v(hidden));
             let (w1_end, b1_end, w2_end) = net.offsets();
             let w2 = &net.params()[b1_end..w2_end];
@@ -963,7 +972,6 @@ pub(crate) mod tests {
             }
             let (mut g, mut d) = (g0, d0);
             net.backward_scalar_from_pre(&pre, go, &mut g, &mut d);
-            let bits = |x: &[f64]| x.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             prop_assert_eq!(bits(&g), bits(&gw));
             prop_assert_eq!(bits(&d), bits(&dw));
         }
@@ -981,11 +989,8 @@ pub(crate) mod tests {
             seed in any::<u64>(),
         ) {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            let mut v = |len: usize| -> Vec<f64> {
-                (0..len).map(|_| crate::rng::unit_f64(&mut rng) * 2.0 - 1.0).collect()
-            };
+            let mut v = |len: usize| symmetric(&mut rng, len);
             let (w2, b2, act, go) = (v(hidden * output), v(output), v(hidden), v(output));
-            let bits = |x: &[f64]| x.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             let mut want = vec![0.0; output];
             second_layer_reference(&w2, &b2, &act, &mut want);
             for f in [second_layer, second_layer_body] {

@@ -159,22 +159,26 @@ fn two_threads_run_two_cells_at_once() {
     use std::sync::atomic::{AtomicUsize, Ordering};
     use std::time::{Duration, Instant};
     #[derive(Default)]
-    struct InFlight(AtomicUsize, AtomicUsize, AtomicUsize);
+    struct InFlight {
+        now: AtomicUsize,
+        most: AtomicUsize,
+        begun: AtomicUsize,
+    }
     impl RunObserver for InFlight {
         fn cell_preparing(&self, _c: &Cell) {
-            let now = self.0.fetch_add(1, Ordering::SeqCst) + 1;
-            self.1.fetch_max(now, Ordering::SeqCst);
-            let first = self.2.fetch_add(1, Ordering::SeqCst) == 0;
+            let now = self.now.fetch_add(1, Ordering::SeqCst) + 1;
+            self.most.fetch_max(now, Ordering::SeqCst);
+            let first = self.begun.fetch_add(1, Ordering::SeqCst) == 0;
             let t0 = Instant::now();
             while first
-                && self.1.load(Ordering::SeqCst) < 2
+                && self.most.load(Ordering::SeqCst) < 2
                 && t0.elapsed() < Duration::from_secs(60)
             {
                 std::thread::sleep(Duration::from_millis(5));
             }
         }
         fn cell_finished(&self, _c: &Cell, _r: &CellResult) {
-            self.0.fetch_sub(1, Ordering::SeqCst);
+            self.now.fetch_sub(1, Ordering::SeqCst);
         }
     }
     let exp = load("graph: museum\nrobots: {count: 2}\nalgorithm: {v2dn: {epochs: 300}}\nevaluation: {runs: 50, memory_budget_mib: 64}\nsweep:\n  seed: [1, 2, 3, 4]\n");
@@ -192,5 +196,5 @@ fn two_threads_run_two_cells_at_once() {
         ..Default::default()
     };
     runner::run(&exp, &opts, &seen).unwrap();
-    assert_eq!(seen.1.load(Ordering::SeqCst), 2, "two cells in flight");
+    assert_eq!(seen.most.load(Ordering::SeqCst), 2, "two cells in flight");
 }

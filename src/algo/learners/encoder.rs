@@ -288,13 +288,10 @@ avx2_dispatch!(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::nn::mlp::tests::bits;
     use proptest::prelude::*;
     use rand_chacha::ChaCha8Rng;
     use rand_core::SeedableRng;
-
-    fn bits(x: &[f64]) -> Vec<u64> {
-        x.iter().map(|v| v.to_bits()).collect()
-    }
 
     proptest! {
         /// The AVX2 copies of the history loops give the same bits as the
