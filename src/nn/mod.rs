@@ -14,9 +14,12 @@
 //! * [`mixer`]: sum (VDN) and log-sum-exp mixing with their derivatives.
 //! * [`optim`]: SGD, Adam and gradient-norm clipping.
 //! * [`simd`]: hot loops compiled for AVX2 when the CPU has it (same bits).
+//! * [`fast_mean`]: a bounded estimate of a softmax's mean, for decisions
+//!   that are then confirmed exactly.
 //!
 //! Everything is `f64` and deterministic given the seeded RNG.
 
+pub mod fast_mean;
 pub mod mixer;
 pub mod mlp;
 pub mod optim;

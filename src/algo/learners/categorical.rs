@@ -99,7 +99,6 @@ impl Actor for EpsGreedy<'_> {
         let zi = &self.z[i * h..(i + 1) * h];
         self.support
             .greedy(&self.encoder, net, self.graph, from, zi, self.sc)
-            .0
     }
     fn moved(&mut self, alive: u64, pos: &[NodeId]) {
         for (i, net) in self.nets.iter().enumerate() {
@@ -287,7 +286,7 @@ impl<'a, K: Kind> CategoricalTrainer<'a, K> {
         let from = path[k + 1];
         let mut z = zk.to_vec();
         self.encoder.advance(&self.nets[i], from, &mut z);
-        let (a, _) = self
+        let a = self
             .support
             .greedy(&self.encoder, &self.nets[i], &self.s.graph, from, &z, sc);
         self.predict(&self.targets[i], path, a, sc);
@@ -852,7 +851,7 @@ mod tests {
                 let mut z = Vec::new();
                 tr.encoder.project_path(&tr.nets[i], &path, &mut z);
                 let from = *path.last().unwrap();
-                greedy.push(sup.greedy(&tr.encoder, &tr.nets[i], g, from, &z, &mut sc).0);
+                greedy.push(sup.greedy(&tr.encoder, &tr.nets[i], g, from, &z, &mut sc));
                 options.push(g.closed_neighbourhood(from).iter().map(|&d| {
                     sup.predict(&tr.encoder, &tr.nets[i], &z, d as NodeId, &mut sc);
                     (d as NodeId, sc.probs.clone())
@@ -880,6 +879,54 @@ mod tests {
                 if r == robots { break; }
             }
             prop_assert_eq!(best.1, greedy);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(512))]
+        /// The greedy move (estimates, then exact means near the least)
+        /// is the exact loop's first minimum: random networks and
+        /// histories, with two moves made exact ties (the same input
+        /// column: the first must win), near ties (one weight of the copy
+        /// nudged by a part in 1e13, below the estimates' resolution), or
+        /// a NaN output bias (every mean NaN: the robot stays).
+        #[test]
+        fn greedy_is_the_exact_loops_first_minimum(
+            n in 2usize..9,
+            hidden in 1usize..70,
+            atoms in 2usize..60,
+            tie in 0u8..4,
+            seed in any::<u64>(),
+        ) {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let s = test_util::random_scenario(n, 1, 0.0, &mut rng);
+            let c = config::<PdFacKind>(hidden, atoms);
+            let ctx = PrepareContext::default();
+            let mut tr = CategoricalTrainer::new(&s, &c, &ctx, 1);
+            randomise(&mut tr, &mut rng);
+            let path: Vec<NodeId> = (0..1 + below(&mut rng, 4)).map(|_| below(&mut rng, n) as NodeId).collect();
+            let from = *path.last().unwrap();
+            let moves = s.graph.closed_neighbourhood(from).to_vec();
+            let net = &mut tr.nets[0];
+            if tie == 3 {
+                let np = net.num_params();
+                net.params_mut()[np - atoms] = f64::NAN;
+            } else if tie > 0 && moves.len() > 1 {
+                let a = below(&mut rng, moves.len());
+                let b = (a + 1 + below(&mut rng, moves.len() - 1)) % moves.len();
+                let (ca, cb) = ((n + moves[a] as usize) * hidden, (n + moves[b] as usize) * hidden);
+                let col = net.params()[ca..ca + hidden].to_vec();
+                net.params_mut()[cb..cb + hidden].copy_from_slice(&col);
+                if tie == 2 {
+                    net.params_mut()[cb] *= 1.0 + 1e-13;
+                }
+            }
+            let mut z = Vec::new();
+            tr.encoder.project_path(&tr.nets[0], &path, &mut z);
+            let mut sc = HeadScratch::default();
+            let (sup, g) = (tr.support, &s.graph);
+            let exact = sup.greedy_exact(&tr.encoder, &tr.nets[0], g, from, &z, &mut sc).0;
+            prop_assert_eq!(sup.greedy(&tr.encoder, &tr.nets[0], g, from, &z, &mut sc), exact);
         }
     }
 

@@ -17,7 +17,7 @@
 
 use super::encoder::HistoryEncoder;
 use crate::graph::{Graph, NodeId};
-use crate::nn::{softmax, Mlp};
+use crate::nn::{fast_mean, softmax, Mlp};
 use serde::{Deserialize, Serialize};
 
 /// The atoms `z_k = v_min + k delta`, `k = 0..atoms`.
@@ -84,6 +84,10 @@ pub struct HeadScratch {
     logits: Vec<f64>,
     /// `p(z | s, a)` of the last pass.
     pub probs: Vec<f64>,
+    /// [`Support::greedy`]'s logits of every move, one after another.
+    move_logits: Vec<f64>,
+    /// [`Support::greedy`]'s estimated `E[Z]` of every move.
+    estimates: Vec<f64>,
 }
 
 impl Support {
@@ -108,8 +112,66 @@ impl Support {
     }
 
     /// The move from `p` of least `E[Z]` (first minimum in
-    /// closed-neighbourhood order) and that expectation.
+    /// closed-neighbourhood order), the same move as
+    /// [`Support::greedy_exact`] computes: each move's `E[Z]` is first
+    /// estimated ([`crate::nn::fast_mean`]), and only the moves within twice
+    /// the estimate's error bound of the least estimate are scored exactly
+    /// (one move, most of the time: none is then). `sc`'s passes are left
+    /// unspecified.
     pub fn greedy(
+        &self,
+        enc: &HistoryEncoder,
+        net: &Mlp,
+        g: &Graph,
+        p: NodeId,
+        z: &[f64],
+        sc: &mut HeadScratch,
+    ) -> NodeId {
+        let moves = g.closed_neighbourhood(p);
+        let a = self.atoms;
+        sc.pre.resize(net.hidden(), 0.0);
+        sc.act.resize(net.hidden(), 0.0);
+        sc.move_logits.resize(moves.len() * a, 0.0);
+        sc.estimates.clear();
+        let delta = self.delta();
+        for (&c, logits) in moves.iter().zip(sc.move_logits.chunks_exact_mut(a)) {
+            net.outputs_from_projection_plus(
+                z,
+                enc.n + c as usize,
+                &mut sc.pre,
+                &mut sc.act,
+                logits,
+            );
+            match fast_mean::softmax_mean_estimate(logits, self.v_min, delta) {
+                Some(e) => sc.estimates.push(e),
+                // a non-finite logit: the exact loop, as it always ran
+                None => return self.greedy_exact(enc, net, g, p, z, sc).0,
+            }
+        }
+        let least = sc.estimates.iter().copied().fold(f64::INFINITY, f64::min);
+        let cut =
+            least + 2.0 * fast_mean::mean_error_bound(a, self.v_min.abs().max(self.v_max.abs()));
+        let mut near = (0..moves.len()).filter(|&j| sc.estimates[j] <= cut);
+        let first = near.next().expect("the least estimate is within the cut");
+        let Some(second) = near.next() else {
+            return moves[first] as NodeId;
+        };
+        // several moves might be the least: the exact means decide, in order
+        sc.probs.resize(a, 0.0);
+        let mut best = (p, f64::INFINITY);
+        for j in [first, second].into_iter().chain(near) {
+            softmax(&sc.move_logits[j * a..(j + 1) * a], &mut sc.probs);
+            let e = self.mean(&sc.probs);
+            if e < best.1 {
+                best = (moves[j] as NodeId, e);
+            }
+        }
+        best.0
+    }
+
+    /// [`Support::greedy`] by its definition: every move's `E[Z]` from its
+    /// exact softmax ([`Support::predict`]), the move and that expectation.
+    pub fn greedy_exact(
         &self,
         enc: &HistoryEncoder,
         net: &Mlp,
@@ -142,7 +204,7 @@ impl Support {
     ) -> Vec<Vec<NodeId>> {
         let sc = std::cell::RefCell::new(HeadScratch::default());
         enc.greedy_paths_by(nets, starts, t_max, |net, p, z| {
-            self.greedy(enc, net, g, p, z, &mut sc.borrow_mut()).0
+            self.greedy(enc, net, g, p, z, &mut sc.borrow_mut())
         })
     }
 }

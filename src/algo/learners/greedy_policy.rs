@@ -85,17 +85,14 @@ impl Controller for GreedyController<'_> {
             }
             next[i] = match &pol.support {
                 None => pol.encoder.greedy(net, &pol.graph, positions[i], zi).0,
-                Some(sup) => {
-                    sup.greedy(
-                        &pol.encoder,
-                        net,
-                        &pol.graph,
-                        positions[i],
-                        zi,
-                        &mut self.sc,
-                    )
-                    .0
-                }
+                Some(sup) => sup.greedy(
+                    &pol.encoder,
+                    net,
+                    &pol.graph,
+                    positions[i],
+                    zi,
+                    &mut self.sc,
+                ),
             };
         }
     }
