@@ -435,8 +435,22 @@ impl Mlp {
         act: &mut [f64],
         out: &mut [f64],
     ) {
+        self.hidden_from_projection_plus(z, j, pre, act);
+        let (w2, b2) = self.second_layer_params();
+        second_layer(w2, b2, &act[..self.hidden], &mut out[..self.output]);
+    }
+
+    /// The hidden layer of [`Mlp::outputs_from_projection_plus`]:
+    /// pre-activations `z + W1[:, j] + b1` into `pre`, their ReLU into `act`.
+    pub fn hidden_from_projection_plus(
+        &self,
+        z: &[f64],
+        j: usize,
+        pre: &mut [f64],
+        act: &mut [f64],
+    ) {
         let h = self.hidden;
-        let (w1_end, b1_end, w2_end) = self.offsets();
+        let (w1_end, b1_end, _) = self.offsets();
         let w1 = self.input_column(j);
         let b1 = &self.params[w1_end..b1_end];
         let (z, w1, b1, pre, act) = (&z[..h], &w1[..h], &b1[..h], &mut pre[..h], &mut act[..h]);
@@ -445,9 +459,13 @@ impl Mlp {
             pre[u] = a;
             act[u] = a.max(0.0);
         }
-        let w2 = &self.params[b1_end..w2_end];
-        let b2 = &self.params[w2_end..];
-        second_layer(w2, b2, act, &mut out[..self.output]);
+    }
+
+    /// The second layer's weights `W2` (unit-major: row `u` holds unit
+    /// `u`'s `output` weights) and biases `b2`.
+    pub fn second_layer_params(&self) -> (&[f64], &[f64]) {
+        let (_, b1_end, w2_end) = self.offsets();
+        (&self.params[b1_end..w2_end], &self.params[w2_end..])
     }
 
     /// Backward pass of any network from the stored pre-activations `pre` of
@@ -675,7 +693,7 @@ super::simd::avx2_dispatch!(
 /// unit: ReLU patterns defeat branch prediction, and the loops over the
 /// active units then run branch-free.
 #[inline(always)]
-fn active_units<'i>(chunk: &[f64], idx: &'i mut [u16; UNIT_BLOCK]) -> &'i [u16] {
+pub(crate) fn active_units<'i>(chunk: &[f64], idx: &'i mut [u16; UNIT_BLOCK]) -> &'i [u16] {
     debug_assert!(chunk.len() <= UNIT_BLOCK);
     let mut m = 0;
     for (u, &a) in chunk.iter().enumerate() {
@@ -687,7 +705,7 @@ fn active_units<'i>(chunk: &[f64], idx: &'i mut [u16; UNIT_BLOCK]) -> &'i [u16] 
 
 /// Units per block of [`active_units`] (a stack buffer; larger layers run
 /// block after block).
-const UNIT_BLOCK: usize = 256;
+pub(crate) const UNIT_BLOCK: usize = 256;
 // the indices are `u16`
 const _: () = assert!(UNIT_BLOCK <= 1 << 16);
 
@@ -724,7 +742,7 @@ super::simd::avx2_dispatch!(
     /// ([`active_units`]), so the adding runs without a branch per unit;
     /// each sum receives the same additions in the same order as a loop
     /// over the units that skips the inactive ones.
-    fn second_layer / second_layer_body(
+    pub(crate) fn second_layer / second_layer_body(
         w2: &[f64],
         b2: &[f64],
         act: &[f64],

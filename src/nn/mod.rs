@@ -16,10 +16,13 @@
 //! * [`simd`]: hot loops compiled for AVX2 when the CPU has it (same bits).
 //! * [`fast_mean`]: a bounded estimate of a softmax's mean, for decisions
 //!   that are then confirmed exactly.
+//! * [`head_estimate`]: a categorical head's second layer in `f32`, with a
+//!   bound on its logits' error, for the same decisions.
 //!
 //! Everything is `f64` and deterministic given the seeded RNG.
 
 pub mod fast_mean;
+pub mod head_estimate;
 pub mod mixer;
 pub mod mlp;
 pub mod optim;

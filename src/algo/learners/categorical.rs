@@ -42,6 +42,7 @@ use crate::algo::PrepareContext;
 use crate::algo::{Algorithm, ParamProblems, Prepared};
 use crate::graph::{Graph, NodeId};
 use crate::model::{FailureModel, Scenario};
+use crate::nn::head_estimate::HeadEstimate;
 use crate::nn::{clip_grad_norm, Mlp, Optimizer, OptimizerKind};
 use crate::policy::{pad_paths, Policy};
 use crate::rng::{below, stream, unit_f64, Purpose};
@@ -74,6 +75,8 @@ pub struct TrainedHeads {
 /// Robots act epsilon-greedily on `E[Z]` during training.
 struct EpsGreedy<'t> {
     nets: &'t [Mlp],
+    /// The networks' `f32` heads where the CPU runs them.
+    ests: Option<&'t [HeadEstimate<'t>]>,
     encoder: HistoryEncoder,
     support: Support,
     graph: &'t Graph,
@@ -97,8 +100,19 @@ impl Actor for EpsGreedy<'_> {
         let net = &self.nets[i];
         let h = net.hidden();
         let zi = &self.z[i * h..(i + 1) * h];
-        self.support
-            .greedy(&self.encoder, net, self.graph, from, zi, self.sc)
+        match self.ests {
+            Some(ests) => self.support.greedy_estimated(
+                &self.encoder,
+                &ests[i],
+                self.graph,
+                from,
+                zi,
+                self.sc,
+            ),
+            None => self
+                .support
+                .greedy(&self.encoder, net, self.graph, from, zi, self.sc),
+        }
     }
     fn moved(&mut self, alive: u64, pos: &[NodeId]) {
         for (i, net) in self.nets.iter().enumerate() {
@@ -222,8 +236,10 @@ impl<'a, K: Kind> CategoricalTrainer<'a, K> {
 
     /// Samples one epsilon-greedy episode into the collector.
     pub fn sample_episode(&mut self, rng: &mut ChaCha8Rng) {
+        let ests: Option<Vec<HeadEstimate>> = self.nets.iter().map(HeadEstimate::new).collect();
         let mut actor = EpsGreedy {
             nets: &self.nets,
+            ests: ests.as_deref(),
             encoder: self.encoder,
             support: self.support,
             graph: &self.s.graph,
@@ -273,12 +289,14 @@ impl<'a, K: Kind> CategoricalTrainer<'a, K> {
     /// the end of its path up to step `k + 1`; `zk` its online projection
     /// at step `k`): its online network picks the move of least `E[Z]`, its
     /// target network gives that move's distribution (into `out`).
+    #[allow(clippy::too_many_arguments)]
     fn next_distribution(
         &self,
         traj: &Trajectory,
         i: usize,
         k: usize,
         zk: &[f64],
+        est: Option<&HeadEstimate>,
         sc: &mut HeadScratch,
         out: &mut Vec<f64>,
     ) {
@@ -286,9 +304,15 @@ impl<'a, K: Kind> CategoricalTrainer<'a, K> {
         let from = path[k + 1];
         let mut z = zk.to_vec();
         self.encoder.advance(&self.nets[i], from, &mut z);
-        let a = self
-            .support
-            .greedy(&self.encoder, &self.nets[i], &self.s.graph, from, &z, sc);
+        let g = &self.s.graph;
+        let a = match est {
+            Some(est) => self
+                .support
+                .greedy_estimated(&self.encoder, est, g, from, &z, sc),
+            None => self
+                .support
+                .greedy(&self.encoder, &self.nets[i], g, from, &z, sc),
+        };
         self.predict(&self.targets[i], path, a, sc);
         out.clear();
         out.extend_from_slice(&sc.probs);
@@ -321,12 +345,20 @@ impl<'a, K: Kind> CategoricalTrainer<'a, K> {
     /// [`Mixing::Mixture`], one per acting robot (in robot order) for
     /// [`Mixing::Independent`].
     pub fn targets_of(&self, traj: &Trajectory, k: usize) -> Vec<Vec<f64>> {
-        self.targets_with(traj, k, &self.online_projections(traj, k))
+        self.targets_with(traj, k, &self.online_projections(traj, k), None)
     }
 
     /// [`CategoricalTrainer::targets_of`] from the transition's online
     /// projections ([`CategoricalTrainer::online_projections`]).
-    fn targets_with(&self, traj: &Trajectory, k: usize, zs: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    /// `ests`: the online networks' `f32` heads, if any, for the greedy moves.
+    fn targets_with(
+        &self,
+        traj: &Trajectory,
+        k: usize,
+        zs: &[Vec<f64>],
+        ests: Option<&[HeadEstimate]>,
+    ) -> Vec<Vec<f64>> {
+        let est = |i: usize| ests.map(|e| &e[i]);
         let atoms = self.support.atoms;
         let at_v_max = || {
             let mut m = vec![0.0; atoms];
@@ -360,7 +392,7 @@ impl<'a, K: Kind> CategoricalTrainer<'a, K> {
                 let w = 1.0 / team.len() as f64;
                 let mut mix = vec![0.0; atoms];
                 for &j in &team {
-                    self.next_distribution(traj, j, k, &zs[j], &mut sc, &mut next);
+                    self.next_distribution(traj, j, k, &zs[j], est(j), &mut sc, &mut next);
                     mix.iter_mut().zip(&next).for_each(|(x, &p)| *x += w * p);
                 }
                 self.support.bellman_target(1.0, false, &mix, &mut m);
@@ -375,7 +407,7 @@ impl<'a, K: Kind> CategoricalTrainer<'a, K> {
                     } else if !next_team(i) {
                         return at_v_max();
                     } else {
-                        self.next_distribution(traj, i, k, &zs[i], &mut sc, &mut next);
+                        self.next_distribution(traj, i, k, &zs[i], est(i), &mut sc, &mut next);
                         self.support.bellman_target(cost, false, &next, &mut m);
                     }
                     m.clone()
@@ -508,11 +540,13 @@ impl<'a, K: Kind> CategoricalTrainer<'a, K> {
             .iter()
             .map(|(t, k)| self.online_projections(t, *k))
             .collect();
+        let ests: Option<Vec<HeadEstimate>> = self.nets.iter().map(HeadEstimate::new).collect();
         let m: Vec<Vec<Vec<f64>>> = batch
             .iter()
             .zip(&zs)
-            .map(|((t, k), zk)| self.targets_with(t, *k, zk))
+            .map(|((t, k), zk)| self.targets_with(t, *k, zk, ests.as_deref()))
             .collect();
+        drop(ests);
         let np = self.nets.first().map_or(0, Mlp::num_params);
         let mut grads = vec![vec![0.0; np]; self.nets.len()];
         let loss = self.gradients_with(batch, &m, &zs, &mut grads);
@@ -884,18 +918,19 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(512))]
-        /// The greedy move (estimates, then exact means near the least)
-        /// is the exact loop's first minimum: random networks and
-        /// histories, with two moves made exact ties (the same input
-        /// column: the first must win), near ties (one weight of the copy
-        /// nudged by a part in 1e13, below the estimates' resolution), or
-        /// a NaN output bias (every mean NaN: the robot stays).
+        /// The greedy move (estimates, then exact means near the least),
+        /// with `f64` and with `f32` heads, is the exact loop's first
+        /// minimum: random networks and histories, with two moves made
+        /// exact ties (the same input column: the first must win), near
+        /// ties (one weight of the copy nudged by a part in 1e13, below
+        /// the `f64` estimates' resolution, or in 1e6, near the `f32`
+        /// heads'), or a NaN output bias (every mean NaN: the robot stays).
         #[test]
         fn greedy_is_the_exact_loops_first_minimum(
             n in 2usize..9,
             hidden in 1usize..70,
             atoms in 2usize..60,
-            tie in 0u8..4,
+            tie in 0u8..5,
             seed in any::<u64>(),
         ) {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -908,7 +943,7 @@ mod tests {
             let from = *path.last().unwrap();
             let moves = s.graph.closed_neighbourhood(from).to_vec();
             let net = &mut tr.nets[0];
-            if tie == 3 {
+            if tie == 4 {
                 let np = net.num_params();
                 net.params_mut()[np - atoms] = f64::NAN;
             } else if tie > 0 && moves.len() > 1 {
@@ -917,8 +952,8 @@ mod tests {
                 let (ca, cb) = ((n + moves[a] as usize) * hidden, (n + moves[b] as usize) * hidden);
                 let col = net.params()[ca..ca + hidden].to_vec();
                 net.params_mut()[cb..cb + hidden].copy_from_slice(&col);
-                if tie == 2 {
-                    net.params_mut()[cb] *= 1.0 + 1e-13;
+                if tie >= 2 {
+                    net.params_mut()[cb] *= 1.0 + if tie == 2 { 1e-13 } else { 1e-6 };
                 }
             }
             let mut z = Vec::new();
@@ -927,6 +962,9 @@ mod tests {
             let (sup, g) = (tr.support, &s.graph);
             let exact = sup.greedy_exact(&tr.encoder, &tr.nets[0], g, from, &z, &mut sc).0;
             prop_assert_eq!(sup.greedy(&tr.encoder, &tr.nets[0], g, from, &z, &mut sc), exact);
+            if let Some(est) = HeadEstimate::new(&tr.nets[0]) {
+                prop_assert_eq!(sup.greedy_estimated(&tr.encoder, &est, g, from, &z, &mut sc), exact);
+            }
         }
     }
 

@@ -17,6 +17,7 @@
 
 use super::encoder::HistoryEncoder;
 use crate::graph::{Graph, NodeId};
+use crate::nn::head_estimate::HeadEstimate;
 use crate::nn::{fast_mean, softmax, Mlp};
 use serde::{Deserialize, Serialize};
 
@@ -88,6 +89,8 @@ pub struct HeadScratch {
     move_logits: Vec<f64>,
     /// [`Support::greedy`]'s estimated `E[Z]` of every move.
     estimates: Vec<f64>,
+    /// [`Support::greedy_estimated`]'s margin of every move's estimate.
+    margins: Vec<f64>,
 }
 
 impl Support {
@@ -162,6 +165,62 @@ impl Support {
         for j in [first, second].into_iter().chain(near) {
             softmax(&sc.move_logits[j * a..(j + 1) * a], &mut sc.probs);
             let e = self.mean(&sc.probs);
+            if e < best.1 {
+                best = (moves[j] as NodeId, e);
+            }
+        }
+        best.0
+    }
+
+    /// [`Support::greedy`] with the head's logits estimated too
+    /// ([`HeadEstimate`], `f32`): each move's margin adds the support's
+    /// width times its logits' error bound, and the moves whose estimate
+    /// is within the margins of the least are scored exactly
+    /// ([`Support::predict`]), so the move is the exact loop's.
+    pub fn greedy_estimated(
+        &self,
+        enc: &HistoryEncoder,
+        est: &HeadEstimate,
+        g: &Graph,
+        p: NodeId,
+        z: &[f64],
+        sc: &mut HeadScratch,
+    ) -> NodeId {
+        let net = est.net();
+        let moves = g.closed_neighbourhood(p);
+        let a = self.atoms;
+        sc.pre.resize(net.hidden(), 0.0);
+        sc.act.resize(net.hidden(), 0.0);
+        sc.logits.resize(a, 0.0);
+        sc.estimates.clear();
+        sc.margins.clear();
+        let (delta, width) = (self.delta(), self.v_max - self.v_min);
+        let base = fast_mean::mean_error_bound(a, self.v_min.abs().max(self.v_max.abs()));
+        for &c in moves {
+            net.hidden_from_projection_plus(z, enc.n + c as usize, &mut sc.pre, &mut sc.act);
+            let logit_bound = est.logits(&sc.act, &mut sc.logits);
+            match fast_mean::softmax_mean_estimate(&sc.logits, self.v_min, delta) {
+                Some(e) if logit_bound.is_finite() => {
+                    sc.estimates.push(e);
+                    sc.margins.push(base + width * logit_bound);
+                }
+                // a logit beyond f32 or not finite: the exact loop
+                _ => return self.greedy_exact(enc, net, g, p, z, sc).0,
+            }
+        }
+        let (est_at, margin) = (&sc.estimates, &sc.margins);
+        let upper = (0..moves.len())
+            .map(|j| est_at[j] + margin[j])
+            .fold(f64::INFINITY, f64::min);
+        let mut near = (0..moves.len()).filter(|&j| est_at[j] - margin[j] <= upper);
+        let first = near.next().expect("the least upper end is within itself");
+        let Some(second) = near.next() else {
+            return moves[first] as NodeId;
+        };
+        let near: Vec<usize> = [first, second].into_iter().chain(near).collect();
+        let mut best = (p, f64::INFINITY);
+        for j in near {
+            let e = self.predict(enc, net, z, moves[j] as NodeId, sc);
             if e < best.1 {
                 best = (moves[j] as NodeId, e);
             }
