@@ -26,7 +26,8 @@ const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
 const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
 /// `1.5 * 2^52`: adding it rounds to an integer held in the low bits.
 const SHIFT: f64 = 6_755_399_441_055_744.0;
-/// Below this argument the estimate's `exp` is 0 (true value < 2^-1022).
+/// Below this argument the estimate's `exp` is 0 (true value below
+/// `e^-708`, about `1.5 * 2^-1022`).
 const LOWEST: f64 = -708.0;
 /// Taylor coefficients `1 / i!`, `i = 9 ..= 0`: for `|r| <= ln 2 / 2` the
 /// truncation error is below `1e-11` relative.
@@ -73,13 +74,13 @@ pub fn exp_nonpositive(x: f64) -> f64 {
 /// `(2 atoms + 3) u z_abs_max`; the estimate (its `exp` within
 /// [`EXP_REL_ERROR`], which enters the numerator and the normaliser, two
 /// sums, products, one division) at most `(2 EXP_REL_ERROR + (2 atoms + 2)
-/// u) z_abs_max`. Terms below `2^-1022` that either path flushes change a
-/// mean by less than `atoms 2^-1022 z_abs_max`. The bound returned is twice
-/// the sum, plus that.
+/// u) z_abs_max`. Terms below `e^-708 < 2^-1020` that either path flushes
+/// or holds as subnormals change a mean by less than `atoms 2^-1020
+/// z_abs_max`. The bound returned is twice the sum, plus that.
 pub fn mean_error_bound(atoms: usize, z_abs_max: f64) -> f64 {
     let a = atoms as f64;
     let first_order = 2.0 * EXP_REL_ERROR + (4.0 * a + 5.0) * (f64::EPSILON / 2.0);
-    (2.0 * first_order + a * f64::MIN_POSITIVE) * z_abs_max
+    (2.0 * first_order + a * 4.0 * f64::MIN_POSITIVE) * z_abs_max
 }
 
 /// [`softmax_mean_estimate`]'s loop: `out = (sum_k e^{l_k - m} z_k,

@@ -41,9 +41,9 @@ pub struct HeadEstimate<'n> {
 
 impl<'n> HeadEstimate<'n> {
     /// The snapshot of `net`, or `None` where this CPU lacks AVX2 or FMA or
-    /// the head has more than 128 outputs (callers take the exact path).
+    /// the head has no output or more than 128 (callers take the exact path).
     pub fn new(net: &'n Mlp) -> Option<Self> {
-        if !Self::supported() || net.output() > 8 * MAX_VECTORS {
+        if !Self::supported() || net.output() == 0 || net.output() > 8 * MAX_VECTORS {
             return None;
         }
         let (w2, b2) = net.second_layer_params();
@@ -201,13 +201,15 @@ mod tests {
 
     proptest! {
         /// Every estimated logit is within the bound of the exact second
-        /// layer's, for random networks (weights of very different sizes)
-        /// and activations, every head width up to 128.
+        /// layer's, for random networks and activations of very different
+        /// sizes (products and weights that `f32` holds as subnormals or
+        /// flushes among them), every head width up to 128.
         #[test]
         fn logits_are_within_their_bound(
             hidden in 1usize..300,
             outputs in 1usize..129,
-            scale in prop_oneof![Just(1e-30), Just(1.0), Just(1e6)],
+            scale in prop_oneof![Just(1e-45), Just(1e-40), Just(1e-30), Just(1.0), Just(1e6)],
+            act_scale in prop_oneof![Just(1e-40), Just(1.0), Just(1e12)],
             seed in any::<u64>(),
         ) {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -225,7 +227,7 @@ mod tests {
             let Some(est) = HeadEstimate::new(&net) else {
                 return Ok(()); // a CPU without AVX2 and FMA: nothing to check
             };
-            let act: Vec<f64> = (0..hidden).map(|_| next().max(0.0) * 3.0).collect();
+            let act: Vec<f64> = (0..hidden).map(|_| next().max(0.0) * 3.0 * act_scale).collect();
             let mut exact = vec![0.0; outputs];
             let (w2, b2) = net.second_layer_params();
             crate::nn::mlp::second_layer(w2, b2, &act, &mut exact);

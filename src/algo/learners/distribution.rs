@@ -174,9 +174,11 @@ impl Support {
 
     /// [`Support::greedy`] with the head's logits estimated too
     /// ([`HeadEstimate`], `f32`): each move's margin adds the support's
-    /// width times its logits' error bound, and the moves whose estimate
-    /// is within the margins of the least are scored exactly
-    /// ([`Support::predict`]), so the move is the exact loop's.
+    /// width times its logits' error bound (a logit change of `L` moves the
+    /// mean by at most `width L / 2`) to the mean's bound (whose factor 2
+    /// covers the exact path's own rounding of the exact logits), and the
+    /// moves whose estimate is within the margins of the least are scored
+    /// exactly ([`Support::predict`]), so the move is the exact loop's.
     pub fn greedy_estimated(
         &self,
         enc: &HistoryEncoder,
@@ -194,7 +196,7 @@ impl Support {
         sc.logits.resize(a, 0.0);
         sc.estimates.clear();
         sc.margins.clear();
-        let (delta, width) = (self.delta(), self.v_max - self.v_min);
+        let (delta, width) = (self.delta(), (self.v_max - self.v_min).abs());
         let base = fast_mean::mean_error_bound(a, self.v_min.abs().max(self.v_max.abs()));
         for &c in moves {
             net.hidden_from_projection_plus(z, enc.n + c as usize, &mut sc.pre, &mut sc.act);
