@@ -155,6 +155,11 @@ pub struct CategoricalTrainer<'a, K: Kind> {
     progress: Option<&'a (dyn Fn(u64, u64) + Sync)>,
     z: Vec<f64>,
     sc: HeadScratch,
+    /// The update's gradient buffers, kept between updates: allocated
+    /// afresh, half a MiB per update went back to the system and was
+    /// faulted in again each time (7 s of system time in a paper-scale
+    /// PD-FAC training).
+    grads: Vec<Vec<f64>>,
 }
 
 impl<'a, K: Kind> CategoricalTrainer<'a, K> {
@@ -202,6 +207,7 @@ impl<'a, K: Kind> CategoricalTrainer<'a, K> {
             progress: ctx.progress,
             z: Vec::new(),
             sc: HeadScratch::default(),
+            grads: Vec::new(),
         }
     }
 
@@ -548,7 +554,10 @@ impl<'a, K: Kind> CategoricalTrainer<'a, K> {
             .collect();
         drop(ests);
         let np = self.nets.first().map_or(0, Mlp::num_params);
-        let mut grads = vec![vec![0.0; np]; self.nets.len()];
+        let mut grads = std::mem::take(&mut self.grads);
+        grads.resize_with(self.nets.len(), Vec::new);
+        grads.iter_mut().for_each(|g| g.resize(np, 0.0));
+        // (zeroed by gradients_with)
         let loss = self.gradients_with(batch, &m, &zs, &mut grads);
         let tau = self.c.polyak;
         for (i, g) in grads.iter_mut().enumerate() {
@@ -564,6 +573,7 @@ impl<'a, K: Kind> CategoricalTrainer<'a, K> {
                 *t = (1.0 - tau) * *t + tau * c;
             }
         }
+        self.grads = grads;
         loss
     }
 }
