@@ -119,8 +119,7 @@ impl Support {
     /// [`Support::greedy_exact`] computes: each move's `E[Z]` is first
     /// estimated ([`crate::nn::fast_mean`]), and only the moves within twice
     /// the estimate's error bound of the least estimate are scored exactly
-    /// (one move, most of the time: none is then). `sc`'s passes are left
-    /// unspecified.
+    /// ([`first_least`]). `sc`'s passes are left unspecified.
     pub fn greedy(
         &self,
         enc: &HistoryEncoder,
@@ -151,25 +150,20 @@ impl Support {
                 None => return self.greedy_exact(enc, net, g, p, z, sc).0,
             }
         }
-        let least = sc.estimates.iter().copied().fold(f64::INFINITY, f64::min);
-        let cut =
-            least + 2.0 * fast_mean::mean_error_bound(a, self.v_min.abs().max(self.v_max.abs()));
-        let mut near = (0..moves.len()).filter(|&j| sc.estimates[j] <= cut);
-        let first = near.next().expect("the least estimate is within the cut");
-        let Some(second) = near.next() else {
-            return moves[first] as NodeId;
-        };
-        // several moves might be the least: the exact means decide, in order
+        let bound = fast_mean::mean_error_bound(a, self.v_min.abs().max(self.v_max.abs()));
+        sc.margins.clear();
+        sc.margins.resize(moves.len(), bound);
+        let (estimates, margins) = (
+            std::mem::take(&mut sc.estimates),
+            std::mem::take(&mut sc.margins),
+        );
         sc.probs.resize(a, 0.0);
-        let mut best = (p, f64::INFINITY);
-        for j in [first, second].into_iter().chain(near) {
+        let best = first_least(p, moves, &estimates, &margins, |j| {
             softmax(&sc.move_logits[j * a..(j + 1) * a], &mut sc.probs);
-            let e = self.mean(&sc.probs);
-            if e < best.1 {
-                best = (moves[j] as NodeId, e);
-            }
-        }
-        best.0
+            self.mean(&sc.probs)
+        });
+        (sc.estimates, sc.margins) = (estimates, margins);
+        best
     }
 
     /// [`Support::greedy`] with the head's logits estimated too
@@ -210,24 +204,15 @@ impl Support {
                 _ => return self.greedy_exact(enc, net, g, p, z, sc).0,
             }
         }
-        let (est_at, margin) = (&sc.estimates, &sc.margins);
-        let upper = (0..moves.len())
-            .map(|j| est_at[j] + margin[j])
-            .fold(f64::INFINITY, f64::min);
-        let mut near = (0..moves.len()).filter(|&j| est_at[j] - margin[j] <= upper);
-        let first = near.next().expect("the least upper end is within itself");
-        let Some(second) = near.next() else {
-            return moves[first] as NodeId;
-        };
-        let near: Vec<usize> = [first, second].into_iter().chain(near).collect();
-        let mut best = (p, f64::INFINITY);
-        for j in near {
-            let e = self.predict(enc, net, z, moves[j] as NodeId, sc);
-            if e < best.1 {
-                best = (moves[j] as NodeId, e);
-            }
-        }
-        best.0
+        let (estimates, margins) = (
+            std::mem::take(&mut sc.estimates),
+            std::mem::take(&mut sc.margins),
+        );
+        let best = first_least(p, moves, &estimates, &margins, |j| {
+            self.predict(enc, net, z, moves[j] as NodeId, sc)
+        });
+        (sc.estimates, sc.margins) = (estimates, margins);
+        best
     }
 
     /// [`Support::greedy`] by its definition: every move's `E[Z]` from its
@@ -250,6 +235,38 @@ impl Support {
         }
         best
     }
+}
+
+/// The exact loop's move (first strict minimum of the exact means in
+/// closed-neighbourhood order, `p` if none is below infinity) from
+/// estimates of the moves' means within `margins` of the exact ones: the
+/// moves whose estimate is within its margin of the least upper end
+/// `min_j (estimates_j + margins_j)` are the only ones that can be the
+/// least, and `exact(j)` scores them, in order (one move, most of the time:
+/// none is then scored).
+fn first_least(
+    p: NodeId,
+    moves: &[u32],
+    estimates: &[f64],
+    margins: &[f64],
+    mut exact: impl FnMut(usize) -> f64,
+) -> NodeId {
+    let upper = (0..moves.len())
+        .map(|j| estimates[j] + margins[j])
+        .fold(f64::INFINITY, f64::min);
+    let near = (0..moves.len()).filter(|&j| estimates[j] - margins[j] <= upper);
+    let mut count = near.clone();
+    if let (Some(only), None) = (count.next(), count.next()) {
+        return moves[only] as NodeId;
+    }
+    let mut best = (p, f64::INFINITY);
+    for j in near {
+        let e = exact(j);
+        if e < best.1 {
+            best = (moves[j] as NodeId, e);
+        }
+    }
+    best.0
 }
 
 impl Support {
