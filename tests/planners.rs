@@ -1308,6 +1308,75 @@ fn a_step_restricted_to_one_robots_alive_sets_gives_their_rows_bit_for_bit() {
     assert!(non_local > 10, "only {non_local} non-local steps checked");
 }
 
+/// The dense window search steps the target once per state and captures
+/// it for each move ([`Dense::step_from_uncaught`], [`Dense::capture_into`]):
+/// for every robot nodes after the step, that is the step itself, bit for
+/// bit, over every alive set and over one robot's sets alone.
+#[test]
+fn a_step_before_its_capture_then_each_moves_capture_is_the_step_bit_for_bit() {
+    use rmures::algo::planners::dense::Dense;
+    let (mut seed, mut checked, mut reactive, mut restricted) = (9600, 0, 0, 0);
+    while checked < 300 {
+        seed += 1;
+        let s = random_instance(seed);
+        if dense::dense_exact_reason(&s).is_some() {
+            continue;
+        }
+        let mut d = Dense::new(&s);
+        if d.moves_see_new_nodes() {
+            continue;
+        }
+        let (n, ns, nr) = (d.n, d.ns, s.num_robots());
+        let mut rng = stream(seed, 84, Purpose::Setup, 0);
+        let mut pick = |m: usize| (rng.next_u64() % m as u64) as usize;
+        let step_to = |v: NodeId, pick: &mut dyn FnMut(usize) -> usize| {
+            let nb = s.graph.closed_neighbourhood(v);
+            nb[pick(nb.len())] as NodeId
+        };
+        // a state one random step from the start
+        let mut src = vec![0.0; n * ns];
+        d.initial(&mut src);
+        let prev: Vec<NodeId> = s.starts.iter().map(|&v| step_to(v, &mut pick)).collect();
+        let mut state = vec![0.0; n * ns];
+        d.step(1, &s.starts, &prev, &mut src, &mut state);
+        let t = 2.min(s.t_max) + pick(s.t_max.saturating_sub(1) as usize) as u32;
+        let t = t.min(s.t_max);
+        let r = pick(nr);
+        for rows in [None, d.rows_for(1 << r)] {
+            let mut scratch = vec![0.0; n * ns];
+            let mut moved = vec![0.0; n * ns];
+            let got_rows = d.step_from_uncaught(t, &prev, (&state, &mut scratch), &mut moved, rows);
+            for _ in 0..4 {
+                let pos: Vec<NodeId> = prev.iter().map(|&v| step_to(v, &mut pick)).collect();
+                let mut want = vec![0.0; n * ns];
+                d.step_from(t, (&prev, &pos), &state, &mut scratch, &mut want, None);
+                let mut got = vec![f64::NAN; n * ns];
+                d.capture_into(&moved, &pos, &mut got, got_rows);
+                for a in 0..ns {
+                    let computed = got_rows.is_none_or(|m| a as u32 & m != 0);
+                    for v in 0..n {
+                        let (x, y) = (got[v * ns + a], want[v * ns + a]);
+                        let ok = if computed {
+                            x.to_bits() == y.to_bits()
+                        } else {
+                            x.is_nan()
+                        };
+                        assert!(ok, "seed {seed}, t {t}, set {a}, node {v}: {x} vs {y}");
+                    }
+                }
+            }
+            restricted += usize::from(got_rows.is_some());
+        }
+        reactive += usize::from(!d.local());
+        checked += 1;
+    }
+    assert!(reactive > 30, "only {reactive} reactive scenarios checked");
+    assert!(
+        restricted > 10,
+        "only {restricted} restricted steps checked"
+    );
+}
+
 /// The window search's filter at a window's last step: for every move, the
 /// estimate from `Y Delta` and the capture's few rewritten entries agrees
 /// with the exact sparse score within the error bound the search allows

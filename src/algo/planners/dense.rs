@@ -570,19 +570,28 @@ impl<'a> Dense<'a> {
         dst: &mut [f64],
         rows: Option<u32>,
     ) {
-        let ns = self.ns;
         // failures (in place on src, which the caller gives as scratch)
+        self.fail(t, src, dst);
+        self.step_moves(prev, pos, src, dst, rows);
+    }
+
+    /// The failures at `t`, in place on `m` (`tmp`: scratch).
+    fn fail(&self, t: u32, m: &mut [f64], tmp: &mut [f64]) {
         for r in 0..self.nr {
             let p = self.exec[r];
             if p > 0.0 {
-                split(src, ns, r, p);
+                split(m, self.ns, r, p);
             }
         }
         if self.sched[t as usize] {
-            schedule_forward(src, dst, ns);
-            src.copy_from_slice(dst);
+            schedule_forward(m, tmp, self.ns);
+            m.copy_from_slice(tmp);
         }
-        self.step_moves(prev, pos, src, dst, rows);
+    }
+
+    /// True if failures at `t` change the mass.
+    fn fails_at(&self, t: u32) -> bool {
+        self.exec.iter().any(|&p| p > 0.0) || self.sched[t as usize]
     }
 
     /// [`Dense::step_in`] from a `src` it must not change: copied into
@@ -596,12 +605,62 @@ impl<'a> Dense<'a> {
         dst: &mut [f64],
         rows: Option<u32>,
     ) {
-        if self.exec.iter().any(|&p| p > 0.0) || self.sched[t as usize] {
+        if self.fails_at(t) {
             scratch.copy_from_slice(src);
             self.step_in(t, prev, pos, scratch, dst, rows);
         } else {
             self.step_moves(prev, pos, src, dst, rows);
         }
+    }
+
+    /// True if a step's target moves, before its capture, depend on where
+    /// the robots move to (the swap rule), not only on where they were.
+    pub fn moves_see_new_nodes(&self) -> bool {
+        self.swap
+    }
+
+    /// [`Dense::step_from`] without the capture: the target's mass after
+    /// the step's failures and moves, from the robots' nodes `prev` before
+    /// it (`rows` as there; the value returned is what
+    /// [`Dense::capture_into`] needs). `capture_into` then gives the step
+    /// for any nodes the robots move to, with the same bits; so a search
+    /// trying several moves from one state steps once. Not for the swap
+    /// rule, whose moves depend on those nodes too
+    /// ([`Dense::moves_see_new_nodes`]).
+    pub fn step_from_uncaught(
+        &mut self,
+        t: u32,
+        prev: &[NodeId],
+        (src, scratch): (&[f64], &mut [f64]),
+        dst: &mut [f64],
+        rows: Option<u32>,
+    ) -> Option<u32> {
+        debug_assert!(!self.swap && self.alpha_out.is_none());
+        // without the swap rule the moves never read the new nodes
+        if self.fails_at(t) {
+            scratch.copy_from_slice(src);
+            self.fail(t, scratch, dst);
+            self.move_target(prev, prev, scratch, dst, rows)
+        } else {
+            self.move_target(prev, prev, src, dst, rows)
+        }
+    }
+
+    /// `dst` = `moved` ([`Dense::step_from_uncaught`], which returned
+    /// `rows`) after the capture by the robots at `pos`, in the rows of
+    /// `rows` (all: `None`); the other rows of `dst` are left as they are.
+    pub fn capture_into(&self, moved: &[f64], pos: &[NodeId], dst: &mut [f64], rows: Option<u32>) {
+        if rows.is_none() {
+            dst.copy_from_slice(moved);
+        } else {
+            let ns = self.ns;
+            for a in (0..ns).filter(|&a| in_rows(rows, a)) {
+                for u in 0..self.n {
+                    dst[u * ns + a] = moved[u * ns + a];
+                }
+            }
+        }
+        self.zero(dst, pos, rows);
     }
 
     /// The target's moves and the capture of a step (after its failures).
@@ -613,11 +672,39 @@ impl<'a> Dense<'a> {
         dst: &mut [f64],
         rows: Option<u32>,
     ) {
+        let rows = self.move_target(prev, pos, src, dst, rows);
+        let (n, ns) = (self.n, self.ns);
+        if let Some(alpha) = self.alpha_out.as_mut() {
+            match rows {
+                None => alpha.copy_from_slice(dst),
+                Some(_) => {
+                    for a in (0..ns).filter(|&a| in_rows(rows, a)) {
+                        for u in 0..n {
+                            alpha[u * ns + a] = dst[u * ns + a];
+                        }
+                    }
+                }
+            }
+        }
+        self.zero(dst, pos, rows);
+    }
+
+    /// The target's moves of a step (after its failures), before the
+    /// capture, into `dst` (the rows of `rows`, or every row: what it
+    /// returns).
+    fn move_target(
+        &mut self,
+        prev: &[NodeId],
+        pos: &[NodeId],
+        src: &[f64],
+        dst: &mut [f64],
+        rows: Option<u32>,
+    ) -> Option<u32> {
         let (n, ns) = (self.n, self.ns);
         // alive set 0 (no robot left) keeps its target where it is, unless
         // sensors watch it or the caller asks
         let still = !self.sensors_at_start && !self.unwatched_moves;
-        let rows = if self.local() {
+        if self.local() {
             dst.iter_mut().for_each(|x| *x = 0.0);
             let succ = self.moves();
             move_lanes(&self.nodes, succ, src, dst, ns, (usize::from(still), ns));
@@ -652,20 +739,7 @@ impl<'a> Dense<'a> {
             }
             self.row = row;
             rows
-        };
-        if let Some(alpha) = self.alpha_out.as_mut() {
-            match rows {
-                None => alpha.copy_from_slice(dst),
-                Some(_) => {
-                    for a in (0..ns).filter(|&a| in_rows(rows, a)) {
-                        for u in 0..n {
-                            alpha[u * ns + a] = dst[u * ns + a];
-                        }
-                    }
-                }
-            }
         }
-        self.zero(dst, pos, rows);
     }
 
     /// True if robot `r` never fails in execution and no failure is

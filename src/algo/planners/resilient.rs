@@ -577,9 +577,7 @@ fn pair_descent(d: &mut Dense, tb: &mut Tables, p: &ResilientPlannerParams, stat
     if p.pair_window == 0 || nr < 2 || tm == 0 {
         return;
     }
-    let len = d.len();
-    let mut bufs = vec![vec![0.0; len]; p.pair_window + 2];
-    let mut scratch = vec![0.0; len];
+    let mut bufs = WindowBufs::new(d, p.pair_window);
     let reach = p.window.max(1) + 2;
     for _ in 0..p.max_sweeps {
         let mut improved = false;
@@ -589,8 +587,7 @@ fn pair_descent(d: &mut Dense, tb: &mut Tables, p: &ResilientPlannerParams, stat
                     for l in 1..=p.pair_window.min(tm + 1 - a) {
                         let b = a + l - 1;
                         let robots = [r1, r2];
-                        let (walk, candidates) =
-                            dense_window(d, tb, &robots, (a, b), &mut bufs, &mut scratch);
+                        let (walk, candidates) = dense_window(d, tb, &robots, (a, b), &mut bufs);
                         stats.candidates += candidates;
                         if walk.is_empty() {
                             continue;
@@ -708,9 +705,7 @@ fn construct(d: &mut Dense, h: usize) -> Vec<Vec<NodeId>> {
 fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize) {
     let s = d.s;
     let tm = s.t_max as usize;
-    let len = d.len();
-    let mut bufs = vec![vec![0.0; len]; h + 1];
-    let mut scratch = vec![0.0; len];
+    let mut bufs = WindowBufs::new(d, h);
     let (mut prev, mut pos) = (Vec::new(), Vec::new());
     let start = paths[i][0];
     for q in paths[i].iter_mut() {
@@ -723,7 +718,7 @@ fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize)
     // on them alone where a step works set by set (a reactive target, the
     // swap rule; otherwise every set is moved at once anyway)
     let only = (d.delta_sets(i).len() < d.ns).then_some(1 << i);
-    d.initial(&mut bufs[0]);
+    d.initial(&mut bufs.m[0]);
     for t in 1..=tm {
         let depth = h.min(tm + 1 - t);
         let mut best = (f64::INFINITY, paths[i][t - 1]);
@@ -738,7 +733,6 @@ fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize)
             0.0,
             &mut walk,
             &mut bufs,
-            &mut scratch,
             &mut best,
         );
         let x = best.1;
@@ -747,8 +741,9 @@ fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize)
         }
         team_at(paths, t - 1, i, paths[i][t - 1], &mut prev);
         team_at(paths, t, i, x, &mut pos);
-        scratch.copy_from_slice(&bufs[0]);
-        d.step(t as u32, &prev, &pos, &mut scratch, &mut bufs[0]);
+        let WindowBufs { m, scratch, .. } = &mut bufs;
+        scratch.copy_from_slice(&m[0]);
+        d.step(t as u32, &prev, &pos, scratch, &mut m[0]);
     }
 }
 
@@ -762,8 +757,7 @@ fn construct_dfs(
     k: usize,
     acc: f64,
     walk: &mut Vec<NodeId>,
-    bufs: &mut [Vec<f64>],
-    scratch: &mut [f64],
+    bufs: &mut WindowBufs,
     best: &mut (f64, NodeId),
 ) {
     let s = d.s;
@@ -776,22 +770,36 @@ fn construct_dfs(
         walk[k - 1]
     };
     let (mut prev, mut pos) = (Vec::with_capacity(d.nr), Vec::with_capacity(d.nr));
+    team_at(paths, t - 1, i, from, &mut prev);
+    // every move from `from` shares the target's step up to the capture
+    // (without the swap rule)
+    let shared = !d.moves_see_new_nodes();
+    let mut moved_rows = None;
+    if shared {
+        let WindowBufs { m, moved, scratch } = &mut *bufs;
+        moved_rows = d.step_from_uncaught(t as u32, &prev, (&m[k], scratch), &mut moved[k], only);
+    }
     for &x in g.closed_neighbourhood(from) {
         let x = x as NodeId;
         walk[k] = x;
-        team_at(paths, t - 1, i, from, &mut prev);
         team_at(paths, t, i, x, &mut pos);
-        let (lo, hi) = bufs.split_at_mut(k + 1);
-        d.step_from(t as u32, (&prev, &pos), &lo[k], scratch, &mut hi[0], only);
+        let WindowBufs { m, moved, scratch } = &mut *bufs;
+        let (lo, hi) = m.split_at_mut(k + 1);
+        if shared {
+            d.capture_into(&moved[k], &pos, &mut hi[0], moved_rows);
+        } else {
+            d.step_from(t as u32, (&prev, &pos), &lo[k], scratch, &mut hi[0], only);
+        }
+        let hi = &hi[0];
         let here = if t >= tm {
             0.0
         } else if only.is_some() {
             (0..d.ns)
                 .filter(|&a| a >> i & 1 == 1)
-                .map(|a| d.set_total(&hi[0], a))
+                .map(|a| d.set_total(hi, a))
                 .fold(0.0, |x, y| x + y)
         } else {
-            d.total(&hi[0])
+            d.total(hi)
         };
         let acc2 = acc + here;
         if k + 1 == depth {
@@ -801,7 +809,7 @@ fn construct_dfs(
             let mut pot = 0.0;
             for a in (0..ns).filter(|&a| a >> i & 1 == 1) {
                 for v in 0..n {
-                    let m = hi[0][v * ns + a];
+                    let m = hi[v * ns + a];
                     if m > 0.0 {
                         pot += m * HALF_POW[(row[v] as usize).min(63)];
                     }
@@ -822,7 +830,6 @@ fn construct_dfs(
                 acc2,
                 walk,
                 bufs,
-                scratch,
                 best,
             );
         }
@@ -853,9 +860,29 @@ struct Window<'b> {
     best_walk: Vec<NodeId>,
     /// The walks being built, laid out as `best_walk`.
     walk: Vec<NodeId>,
-    bufs: &'b mut Vec<Vec<f64>>,
-    scratch: &'b mut Vec<f64>,
+    bufs: &'b mut WindowBufs,
     candidates: u64,
+}
+
+/// The dense window search's state vectors: `m[k]`, the team's mass after
+/// the window's first `k` steps; `moved[k]`, the mass of step `k + 1`
+/// before its capture (common to every move at that step); scratch.
+struct WindowBufs {
+    m: Vec<Vec<f64>>,
+    moved: Vec<Vec<f64>>,
+    scratch: Vec<f64>,
+}
+
+impl WindowBufs {
+    /// Buffers for windows of up to `window` steps.
+    fn new(d: &Dense, window: usize) -> Self {
+        let len = d.len();
+        WindowBufs {
+            m: vec![vec![0.0; len]; window + 2],
+            moved: vec![vec![0.0; len]; window + 1],
+            scratch: vec![0.0; len],
+        }
+    }
 }
 
 /// A random walk for steps `a..=b` of `path` from its node at `a - 1` that
@@ -1018,9 +1045,7 @@ fn local_search_in(
 ) {
     let tm = d.s.t_max as usize;
     let nr = d.nr;
-    let len = d.len();
-    let mut bufs = vec![vec![0.0; len]; max_window + 2];
-    let mut scratch = vec![0.0; len];
+    let mut bufs = WindowBufs::new(d, max_window);
     let mut deltas = vec![SparseDelta::new(d.n, d.ns); max_window + 1];
     let mut ys = vec![SparseDelta::new(d.n, d.ns); max_window + 1];
     let sets: Vec<Vec<usize>> = (0..nr).map(|r| d.delta_sets(r)).collect();
@@ -1081,7 +1106,7 @@ fn local_search_in(
                         let walk = if kept { sw.best_walk } else { Vec::new() };
                         (walk, sw.candidates)
                     } else {
-                        dense_window(d, tb, &[r], (a, b), &mut bufs, &mut scratch)
+                        dense_window(d, tb, &[r], (a, b), &mut bufs)
                     };
                     stats.candidates += candidates;
                     if !walk.is_empty() {
@@ -1226,8 +1251,7 @@ fn dense_window(
     tb: &mut Tables,
     robots: &[usize],
     (a, b): (usize, usize),
-    bufs: &mut Vec<Vec<f64>>,
-    scratch: &mut Vec<f64>,
+    bufs: &mut WindowBufs,
 ) -> (Vec<NodeId>, u64) {
     let tm = d.s.t_max as usize;
     // the dense search compares whole `E[T]`s
@@ -1243,10 +1267,9 @@ fn dense_window(
         best_walk: Vec::new(),
         walk: vec![0; robots.len() * (b + 1 - a)],
         bufs,
-        scratch,
         candidates: 0,
     };
-    w.bufs[0].copy_from_slice(tb.forward(a - 1));
+    w.bufs.m[0].copy_from_slice(tb.forward(a - 1));
     window_dfs(d, tb, &mut w, 0, 0.0);
     (w.best_walk, w.candidates)
 }
@@ -1280,6 +1303,25 @@ fn window_dfs(d: &mut Dense, tb: &Tables, w: &mut Window, k: usize, acc: f64) {
     }
     let (mut prev, mut pos) = (Vec::with_capacity(d.nr), Vec::with_capacity(d.nr));
     let mut idx = [0usize; 2];
+    // the team's nodes before this step are the same for every move at
+    // it: without the swap rule so is the target's step up to the capture
+    let shared = !d.moves_see_new_nodes();
+    // where mass cannot leave the alive sets of the window's robots, the
+    // other sets are the plan's (the tables' rows): only theirs are stepped
+    let rows = d.rows_for(w.robots.iter().fold(0, |m, &r| m | 1 << r));
+    let mut moved_rows = None;
+    if shared {
+        at_t(&tb.paths, t - 1, &mut prev);
+        for (j, &r) in w.robots.iter().enumerate() {
+            prev[r] = from[j];
+        }
+        let bufs = &mut *w.bufs;
+        let (m, moved) = (&bufs.m[k], &mut bufs.moved[k]);
+        moved_rows = d.step_from_uncaught(t as u32, &prev, (m, &mut bufs.scratch), moved, rows);
+        if moved_rows.is_some() {
+            bufs.m[k + 1].copy_from_slice(tb.forward(t));
+        }
+    }
     'combos: loop {
         at_t(&tb.paths, t - 1, &mut prev);
         at_t(&tb.paths, t, &mut pos);
@@ -1290,10 +1332,26 @@ fn window_dfs(d: &mut Dense, tb: &Tables, w: &mut Window, k: usize, acc: f64) {
             pos[r] = x;
         }
         {
-            let (lo, hi) = w.bufs.split_at_mut(k + 1);
-            d.step_from(t as u32, (&prev, &pos), &lo[k], w.scratch, &mut hi[0], None);
+            let bufs = &mut *w.bufs;
+            let (lo, hi) = bufs.m.split_at_mut(k + 1);
+            if shared {
+                d.capture_into(&bufs.moved[k], &pos, &mut hi[0], moved_rows);
+            } else {
+                d.step_from(
+                    t as u32,
+                    (&prev, &pos),
+                    &lo[k],
+                    &mut bufs.scratch,
+                    &mut hi[0],
+                    None,
+                );
+            }
         }
-        let here = if t < tm { d.total(&w.bufs[k + 1]) } else { 0.0 };
+        let here = if t < tm {
+            d.total(&w.bufs.m[k + 1])
+        } else {
+            0.0
+        };
         let acc2 = acc + here;
         // every later term is non-negative: a combination already at the
         // best is not completed
@@ -1304,9 +1362,13 @@ fn window_dfs(d: &mut Dense, tb: &Tables, w: &mut Window, k: usize, acc: f64) {
                     // the team at `t + 1` is on its paths again
                     std::mem::swap(&mut prev, &mut pos);
                     at_t(&tb.paths, t + 1, &mut pos);
-                    let (lo, hi) = w.bufs.split_at_mut(k + 2);
-                    let (moves, scratch) = ((&prev[..], &pos[..]), &mut w.scratch[..]);
-                    d.step_from((t + 1) as u32, moves, &lo[k + 1], scratch, &mut hi[0], None);
+                    let bufs = &mut *w.bufs;
+                    let (lo, hi) = bufs.m.split_at_mut(k + 2);
+                    let (moves, scratch) = ((&prev[..], &pos[..]), &mut bufs.scratch[..]);
+                    if rows.is_some() {
+                        hi[0].copy_from_slice(tb.forward(t + 1));
+                    }
+                    d.step_from((t + 1) as u32, moves, &lo[k + 1], scratch, &mut hi[0], rows);
                     let dot = d.dot(&hi[0], tb.backward(t + 1));
                     w.base + acc2 + dot
                 } else {
