@@ -650,17 +650,22 @@ impl<'a> Dense<'a> {
     /// `rows`) after the capture by the robots at `pos`, in the rows of
     /// `rows` (all: `None`); the other rows of `dst` are left as they are.
     pub fn capture_into(&self, moved: &[f64], pos: &[NodeId], dst: &mut [f64], rows: Option<u32>) {
+        self.copy_rows(moved, dst, rows);
+        self.zero(dst, pos, rows);
+    }
+
+    /// `dst = src` in the alive sets of `rows` (all: `None`).
+    fn copy_rows(&self, src: &[f64], dst: &mut [f64], rows: Option<u32>) {
         if rows.is_none() {
-            dst.copy_from_slice(moved);
-        } else {
-            let ns = self.ns;
-            for a in (0..ns).filter(|&a| in_rows(rows, a)) {
-                for u in 0..self.n {
-                    dst[u * ns + a] = moved[u * ns + a];
-                }
+            dst.copy_from_slice(src);
+            return;
+        }
+        let ns = self.ns;
+        for a in (0..ns).filter(|&a| in_rows(rows, a)) {
+            for u in 0..self.n {
+                dst[u * ns + a] = src[u * ns + a];
             }
         }
-        self.zero(dst, pos, rows);
     }
 
     /// The target's moves and the capture of a step (after its failures).
@@ -673,18 +678,9 @@ impl<'a> Dense<'a> {
         rows: Option<u32>,
     ) {
         let rows = self.move_target(prev, pos, src, dst, rows);
-        let (n, ns) = (self.n, self.ns);
-        if let Some(alpha) = self.alpha_out.as_mut() {
-            match rows {
-                None => alpha.copy_from_slice(dst),
-                Some(_) => {
-                    for a in (0..ns).filter(|&a| in_rows(rows, a)) {
-                        for u in 0..n {
-                            alpha[u * ns + a] = dst[u * ns + a];
-                        }
-                    }
-                }
-            }
+        if let Some(mut alpha) = self.alpha_out.take() {
+            self.copy_rows(dst, &mut alpha, rows);
+            self.alpha_out = Some(alpha);
         }
         self.zero(dst, pos, rows);
     }
