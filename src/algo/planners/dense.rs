@@ -635,7 +635,11 @@ impl<'a> Dense<'a> {
         dst: &mut [f64],
         rows: Option<u32>,
     ) -> Option<u32> {
-        debug_assert!(!self.swap && self.alpha_out.is_none());
+        // a wrong caller would get wrong bits silently: checked always
+        assert!(
+            !self.swap && self.alpha_out.is_none(),
+            "step_from_uncaught: the swap rule's moves see the new nodes"
+        );
         // without the swap rule the moves never read the new nodes
         if self.fails_at(t) {
             scratch.copy_from_slice(src);

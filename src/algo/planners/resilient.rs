@@ -874,7 +874,8 @@ struct WindowBufs {
 }
 
 impl WindowBufs {
-    /// Buffers for windows of up to `window` steps.
+    /// Buffers for windows (or a construction's look-ahead) of up to
+    /// `window` steps.
     fn new(d: &Dense, window: usize) -> Self {
         let len = d.len();
         WindowBufs {
@@ -1322,7 +1323,13 @@ fn window_dfs(d: &mut Dense, tb: &Tables, w: &mut Window, k: usize, acc: f64) {
             bufs.m[k + 1].copy_from_slice(tb.forward(t));
         }
     }
+    // at the last step the re-join step writes only `rows`' sets: the
+    // others are the plan's at `t + 1`, copied once for every move
+    if rows.is_some() && t == w.b && w.b < tm {
+        w.bufs.m[k + 2].copy_from_slice(tb.forward(t + 1));
+    }
     'combos: loop {
+        // afresh for every move: the re-join below swaps them
         at_t(&tb.paths, t - 1, &mut prev);
         at_t(&tb.paths, t, &mut pos);
         for (j, &r) in w.robots.iter().enumerate() {
@@ -1365,9 +1372,6 @@ fn window_dfs(d: &mut Dense, tb: &Tables, w: &mut Window, k: usize, acc: f64) {
                     let bufs = &mut *w.bufs;
                     let (lo, hi) = bufs.m.split_at_mut(k + 2);
                     let (moves, scratch) = ((&prev[..], &pos[..]), &mut bufs.scratch[..]);
-                    if rows.is_some() {
-                        hi[0].copy_from_slice(tb.forward(t + 1));
-                    }
                     d.step_from((t + 1) as u32, moves, &lo[k + 1], scratch, &mut hi[0], rows);
                     let dot = d.dot(&hi[0], tb.backward(t + 1));
                     w.base + acc2 + dot
