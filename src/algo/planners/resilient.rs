@@ -1469,3 +1469,112 @@ pub fn padded(mut paths: Vec<Vec<NodeId>>, t_max: u32) -> Vec<Vec<NodeId>> {
     pad_paths(&mut paths, t_max);
     paths
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scenario(yaml: &str) -> Scenario {
+        let exp = crate::config::load_text("inline.yaml", yaml, ".".as_ref(), "inline", &[])
+            .expect("a valid experiment");
+        exp.cells[0].scenario.clone()
+    }
+
+    /// Every walk of robot `r`'s window `a..=b` that [`window_moves`] allows.
+    fn walks(
+        g: &Graph,
+        paths: &[Vec<NodeId>],
+        r: usize,
+        (a, b): (usize, usize),
+    ) -> Vec<Vec<NodeId>> {
+        let tm = paths[r].len() - 1;
+        let mut out = vec![Vec::new()];
+        for k in 0..=b - a {
+            out = out
+                .into_iter()
+                .flat_map(|w: Vec<NodeId>| {
+                    let (_, _, moves) = window_moves(g, paths, r, (a, b), k, &w, tm);
+                    moves
+                        .map(|x| {
+                            let mut w2 = w.clone();
+                            w2.push(x);
+                            w2
+                        })
+                        .collect::<Vec<_>>()
+                })
+                .collect();
+        }
+        out
+    }
+
+    /// The dense window search (reactive target or the swap rule: one
+    /// shared target step per state, the other alive sets from the tables)
+    /// keeps a walk exactly when brute force finds a strictly better plan,
+    /// and the walk it keeps is the brute-force best, to rounding.
+    #[test]
+    fn dense_windows_keep_the_brute_force_best_walk() {
+        let cases = [
+            ("reactive_adversarial", "node", "{predeployment: 0.3}"),
+            (
+                "reactive_adversarial",
+                "node_or_swap",
+                "{predeployment: 0.3}",
+            ),
+            ("reactive_adversarial", "node", "{in_execution: 0.1}"),
+            ("random_walk", "node_or_swap", "{predeployment: 0.3}"),
+            (
+                "random_walk",
+                "node_or_swap",
+                "{predeployment: 0.2, in_execution: {schedule: [3, 12]}}",
+            ),
+        ];
+        let (mut kept, mut windows) = (0, 0);
+        for (motion, capture, failure) in cases {
+            let s = scenario(&format!(
+                "graph: office\nrobots: {{count: 3}}\n\
+                 target: {{motion: {motion}, start: uniform}}\n\
+                 failure: {failure}\ncapture: {capture}\nhorizon: 30\nalgorithm: resilient_planner\n"
+            ));
+            let mut d = Dense::new(&s);
+            assert!(!d.local());
+            let g = &*s.graph;
+            let paths = construct(&mut d, 2);
+            let mut tb = Tables::new(&mut d, paths.clone());
+            let mut bufs = WindowBufs::new(&d, 3);
+            let tm = s.t_max as usize;
+            for r in 0..d.nr {
+                for a in (1..=tm).step_by(4) {
+                    for b in a..(a + 3).min(tm + 1) {
+                        let (walk, _) = dense_window(&mut d, &mut tb, &[r], (a, b), &mut bufs);
+                        let cur = tb.mean_capture_time();
+                        let mut best = f64::INFINITY;
+                        for w in walks(g, &paths, r, (a, b)) {
+                            let mut p2 = paths.clone();
+                            p2[r][a..=b].copy_from_slice(&w);
+                            best = best.min(Tables::new(&mut d, p2).mean_capture_time());
+                        }
+                        let threshold = cur - 1e-10 * cur.max(1.0);
+                        windows += 1;
+                        if walk.is_empty() {
+                            assert!(
+                                best >= threshold - 1e-12,
+                                "{capture} {failure}: r {r}, {a}..={b}: missed {best} < {cur}"
+                            );
+                        } else {
+                            let mut p2 = paths.clone();
+                            p2[r][a..=b].copy_from_slice(&walk);
+                            let e = Tables::new(&mut d, p2).mean_capture_time();
+                            assert!(e < threshold && (e - best).abs() <= 1e-12 * best.max(1.0),
+                                "{capture} {failure}: r {r}, {a}..={b}: kept {e}, best {best}, plan {cur}");
+                            kept += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            kept > 10 && windows > 100,
+            "only {kept} of {windows} windows improve"
+        );
+    }
+}
