@@ -10,7 +10,7 @@ use rmures::algo::planners::dense;
 use rmures::algo::planners::fhpe::{FhpeParams, FhpePlanner};
 use rmures::algo::planners::memo::Memoized;
 use rmures::algo::planners::optimal_paths::{all_walks, optimum, plan_count};
-use rmures::algo::planners::resilient::{plan, ResilientPlannerParams};
+use rmures::algo::planners::resilient::{plan, ConstructScore, ResilientPlannerParams};
 use rmures::exact::{self, ExactLimits};
 use rmures::graph::{Graph, NodeId};
 use rmures::label::Label;
@@ -270,8 +270,18 @@ fn resilient_planner_gap_to_optimum() {
         pair_window: 2,
         ..Default::default()
     };
-    let (mut gaps, mut thorough_gaps, mut pair_gaps) =
-        (Gaps::default(), Gaps::default(), Gaps::default());
+    // the default search from the independent planner's construction
+    let exact_tail = ResilientPlannerParams {
+        construct_score: ConstructScore::ExactTail,
+        construct_passes: 2,
+        ..Default::default()
+    };
+    let (mut gaps, mut thorough_gaps, mut pair_gaps, mut tail_gaps) = (
+        Gaps::default(),
+        Gaps::default(),
+        Gaps::default(),
+        Gaps::default(),
+    );
     let mut seed = 1000;
     while gaps.0.len() < 100 {
         seed += 1;
@@ -300,7 +310,23 @@ fn resilient_planner_gap_to_optimum() {
             );
             more.0.push(((e_more - e_opt) / e_opt, seed));
         }
+        // another start: never below the optimum, legal like the rest
+        let (pl, e_tail) = planned_e(&s, &exact_tail);
+        assert!(pl
+            .iter()
+            .all(|p| p.windows(2).all(|w| s.graph.is_move(w[0], w[1]))));
+        assert!(
+            e_tail >= e_opt - 1e-9,
+            "seed {seed}: exact_tail below the optimum?"
+        );
+        tail_gaps.0.push(((e_tail - e_opt) / e_opt, seed));
     }
+    tail_gaps.print("exact-tail construction ({construct_score: exact_tail, construct_passes: 2})");
+    assert!(
+        tail_gaps.mean() < 0.01,
+        "exact_tail's mean gap {}",
+        tail_gaps.mean()
+    );
     pair_gaps.print("pair windows ({pair_window: 2})");
     // measured (the same 100 instances): mean 0.055 %, worst 1.9 % (seed
     // 1002), optimal in 89: the moves of two robots at once close most of
@@ -760,6 +786,20 @@ mod issue14 {
         );
         assert!(
             e.contains("algorithm.resilient_planner.rebuild_horizon: must be at least 1, got 0"),
+            "{e}"
+        );
+        let e = load_err(
+            "graph: museum\nrobots: {count: 3}\nalgorithm: {resilient_planner: {construct_passes: 0}}\n",
+        );
+        assert!(
+            e.contains("algorithm.resilient_planner.construct_passes: must be at least 1, got 0"),
+            "{e}"
+        );
+        let e = load_err(
+            "graph: museum\nrobots: {count: 3}\nalgorithm: {resilient_planner: {construct_score: exact}}\n",
+        );
+        assert!(
+            e.contains("construct_score") && e.contains("exact_tail"),
             "{e}"
         );
     }

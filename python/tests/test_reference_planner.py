@@ -76,3 +76,32 @@ def test_the_stored_reference_plans_score_as_the_planner_found():
         )
         theirs = float(line.rsplit("RS ", 1)[1])
         assert c["exact_resiliency_score"] == pytest.approx(theirs, rel=1e-9)
+
+
+@pytest.mark.parametrize("graph,robots,rho", [("office", 3, 0.1), ("museum", 3, 0.2)])
+def test_both_codebases_construct_the_same_plan(ref, graph, robots, rho):
+    """`construct_score: exact_tail` with `construct_passes: 2` is the
+    independent planner's construction (walks of 4 steps scored by the exact
+    E[T] with the robot gone after them, then each robot re-built once
+    against the others, kept on a gain), written apart in both: the same
+    plan's value, to rounding. A wrong after-walk value on either side
+    would pick other walks."""
+    m = ref.model_for(graph, robots, rho)
+    theirs = ref.construct(m, 4).total / m.T
+    exp = f"""
+graph: {graph}
+robots: {{count: {robots}}}
+target: {{motion: random_walk, start: uniform_excluding_depot_neighbourhood}}
+failure: {{predeployment: {rho}}}
+horizon: 2n
+algorithm: {{resilient_planner: {{max_sweeps: 0, construct_horizon: 4, construct_score: exact_tail, construct_passes: 2}}}}
+evaluation: {{runs: 1, exact: true}}
+"""
+    cell = rmures.run(exp, threads=1)["cells"][0]
+    assert cell["constructed_resiliency_score"] == pytest.approx(theirs, rel=1e-12)
+    assert cell["exact_resiliency_score"] == pytest.approx(theirs, rel=1e-12)
+    # the first pass alone is another plan (the second pass gains here)
+    first = ref.State(m, np.full((m.N, m.T + 1), m.depot, dtype=np.int64))
+    for r in range(m.N):
+        first.rolling_plan(r, 0, 4)
+    assert first.total / m.T > theirs * (1 + 1e-6)

@@ -11,7 +11,13 @@
 //!    earlier robots on their planned paths, later ones waiting at their start
 //!    nodes), plus a small terminal term (`construct_horizon` times the mass
 //!    near the walk's end that robot `i` could still catch, weighted
-//!    `0.5^hops`) that breaks ties when no mass is within reach.
+//!    `0.5^hops`) that breaks ties when no mass is within reach. With
+//!    `construct_score: exact_tail` a walk is scored instead by the exact
+//!    `E[T]` of the plan in which robot `i` stops detecting after it (the
+//!    mass left at the walk's end valued by the backward tables of the
+//!    alive sets without `i`); `construct_passes: 2` then builds each
+//!    robot's path once more against the others' finished ones, kept on an
+//!    exact gain (the independent planner's construction, docs/planners.md).
 //! 2. **Local search** (coordinate descent over path windows): for every
 //!    robot and every window of `1..=window` consecutive steps, try every
 //!    walk that re-joins the robot's path after the window (or ends freely at
@@ -59,6 +65,11 @@ use serde::{Deserialize, Serialize};
 pub struct ResilientPlannerParams {
     /// Look-ahead (steps) of the construction.
     pub construct_horizon: usize,
+    /// How the construction scores a look-ahead walk.
+    pub construct_score: ConstructScore,
+    /// Passes of the construction: after the first, each robot's path is
+    /// built again against the others' finished ones, kept on an exact gain.
+    pub construct_passes: usize,
     /// Longest window (steps) the local search re-routes.
     pub window: usize,
     /// Most local-search sweeps.
@@ -99,6 +110,22 @@ pub struct ResilientPlannerParams {
     pub pair_window: usize,
 }
 
+/// `resilient_planner.construct_score`: how the construction scores a
+/// robot's look-ahead walk.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConstructScore {
+    /// The walk's uncaught mass so far, minus the look-ahead times the
+    /// mass the robot could still reach near its last node (halved per
+    /// hop): a heuristic for what comes after.
+    #[default]
+    Potential,
+    /// The exact `E[T]` of the plan in which the robot stops detecting
+    /// after the walk (the others' paths as they are): the after-walk
+    /// value of every alive set's mass is that set's without the robot.
+    ExactTail,
+}
+
 /// `resilient_planner.mode`: how plans are scored.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -116,7 +143,10 @@ pub enum PlannerMode {
 /// Bytes of the exact mode's tables for `s` under `p`: forward,
 /// pre-capture and backward vectors of `2^N n` numbers for every step, and
 /// the search's scratch (`window + 3` more, and `pair_window + 3` for the
-/// pair windows, which hold theirs during a local search).
+/// pair windows, which hold theirs during a local search); twice the
+/// tables where a whole-path move scores a second plan beside the current
+/// one (the `exact_tail` construction's own tables, two thirds of one
+/// plan's, fit in that or in the first pass's share).
 pub fn exact_table_bytes(s: &Scenario, p: &ResilientPlannerParams) -> u64 {
     let ns = 1u64 << s.num_robots().min(62);
     let per_step = ns.saturating_mul(s.num_nodes() as u64 * 8);
@@ -125,7 +155,14 @@ pub fn exact_table_bytes(s: &Scenario, p: &ResilientPlannerParams) -> u64 {
     } else {
         0
     };
-    per_step.saturating_mul(3 * (s.t_max as u64 + 1) + (p.window + 3 + pairs) as u64)
+    // a whole-path move (rebuilds, re-routes, the construction's later
+    // passes) holds a second plan's tables while it scores it
+    let plans = if p.rebuilds > 0 || p.reroutes > 0 || p.construct_passes > 1 {
+        2
+    } else {
+        1
+    };
+    per_step.saturating_mul(3 * plans * (s.t_max as u64 + 1) + (p.window + 3 + pairs) as u64)
 }
 
 /// Which mode `p` plans `s` with under a budget of `budget` bytes, or why it cannot.
@@ -164,6 +201,8 @@ impl Default for ResilientPlannerParams {
     fn default() -> Self {
         ResilientPlannerParams {
             construct_horizon: 4,
+            construct_score: ConstructScore::Potential,
+            construct_passes: 1,
             window: 4,
             max_sweeps: 30,
             polish_evaluations: 3000,
@@ -221,6 +260,7 @@ impl Algorithm for ResilientPlanner {
     }
     fn check_params(&self, problems: &mut ParamProblems) {
         problems.at_least("construct_horizon", self.0.construct_horizon as u64, 1);
+        problems.at_least("construct_passes", self.0.construct_passes as u64, 1);
         problems.at_least("window", self.0.window as u64, 1);
         if let Some(h) = self.0.rebuild_horizon {
             problems.at_least("rebuild_horizon", h as u64, 1);
@@ -366,8 +406,26 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
     }
     let mut d = Dense::new(&sw);
     let mut stats = PlanStats::default();
-    let paths = construct(&mut d, p.construct_horizon.max(1));
+    let paths = construct(&mut d, p.construct_horizon.max(1), p.construct_score);
     let mut tables = Tables::new(&mut d, paths);
+    // further passes: each robot's path built again against the others'
+    // finished ones, kept on an exact gain (no descent in between)
+    let h = p.construct_horizon.max(1);
+    let passes = p.construct_passes.saturating_sub(1);
+    whole_path_rounds(
+        &mut d,
+        &mut tables,
+        p,
+        passes,
+        None,
+        &mut stats,
+        |d, paths, r| {
+            let mut cand = paths.to_vec();
+            construct_robot(d, &mut cand, r, h, p.construct_score);
+            Some(cand)
+        },
+    );
+    tables.settle(&mut d);
     stats.constructed = tables.mean_capture_time();
     local_search(
         &mut d,
@@ -411,10 +469,11 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
         &mut tables,
         p,
         p.rebuilds,
+        Some(p.window.max(1)),
         &mut stats,
         |d, paths, r| {
             let mut cand = paths.to_vec();
-            construct_robot(d, &mut cand, r, rebuild_h);
+            construct_robot(d, &mut cand, r, rebuild_h, p.construct_score);
             Some(cand)
         },
     );
@@ -515,7 +574,8 @@ fn reroute_rounds(
     if tm == 0 || !reroute::applies(d.s) {
         return;
     }
-    stats.reroutes_kept += whole_path_rounds(d, tables, p, p.reroutes, stats, |d, paths, r| {
+    let w = Some(p.window.max(1));
+    stats.reroutes_kept += whole_path_rounds(d, tables, p, p.reroutes, w, stats, |d, paths, r| {
         let others = reroute::Others::new(d.s, paths, r)?;
         let mut cand = paths.to_vec();
         cand[r][1..].copy_from_slice(&others.route(d.s, &paths[r], 1, tm));
@@ -525,15 +585,17 @@ fn reroute_rounds(
 
 /// Up to `rounds` rounds over the robots: `propose` gives a new plan that
 /// changes robot `r`'s whole path (`None`: nothing to try), which is
-/// descended from (that robot's windows first, the others' as its changes
-/// reach them) and kept on a strict exact gain. Stops after a round that
-/// keeps none; returns how many were kept. Rebuilds and re-routes are this
-/// loop with their own proposals.
+/// descended from with windows of `window` steps (that robot's windows
+/// first, the others' as its changes reach them; `None`: not descended)
+/// and kept on a strict exact gain. Stops after a round that keeps none;
+/// returns how many were kept. Rebuilds, re-routes and the construction's
+/// later passes are this loop with their own proposals.
 fn whole_path_rounds(
     d: &mut Dense,
     tables: &mut Tables,
     p: &ResilientPlannerParams,
     rounds: usize,
+    window: Option<usize>,
     stats: &mut PlanStats,
     mut propose: impl FnMut(&mut Dense, &[Vec<NodeId>], usize) -> Option<Vec<Vec<NodeId>>>,
 ) -> usize {
@@ -545,11 +607,13 @@ fn whole_path_rounds(
                 continue;
             };
             let mut t2 = Tables::new(d, cand);
-            let start = Start {
-                robot: Some(r),
-                ..Start::ALL
-            };
-            local_search_in(d, &mut t2, p.window.max(1), p.max_sweeps, stats, start);
+            if let Some(w) = window {
+                let start = Start {
+                    robot: Some(r),
+                    ..Start::ALL
+                };
+                local_search_in(d, &mut t2, w, p.max_sweeps, stats, start);
+            }
             t2.settle(d);
             tables.settle(d);
             let cur = tables.mean_capture_time();
@@ -691,18 +755,24 @@ fn team_at(paths: &[Vec<NodeId>], t: usize, r: usize, x: NodeId, out: &mut Vec<N
 }
 
 /// Step 1: sequential receding-horizon construction on the exact objective.
-fn construct(d: &mut Dense, h: usize) -> Vec<Vec<NodeId>> {
+fn construct(d: &mut Dense, h: usize, score: ConstructScore) -> Vec<Vec<NodeId>> {
     let s = d.s;
     let tm = s.t_max as usize;
     let mut paths: Vec<Vec<NodeId>> = s.starts.iter().map(|&v| vec![v; tm + 1]).collect();
     for i in 0..d.nr {
-        construct_robot(d, &mut paths, i, h);
+        construct_robot(d, &mut paths, i, h, score);
     }
     paths
 }
 
 /// Re-builds robot `i`'s whole path by the construction, the others fixed.
-fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize) {
+fn construct_robot(
+    d: &mut Dense,
+    paths: &mut [Vec<NodeId>],
+    i: usize,
+    h: usize,
+    score: ConstructScore,
+) {
     let s = d.s;
     let tm = s.t_max as usize;
     let mut bufs = WindowBufs::new(d, h);
@@ -711,6 +781,13 @@ fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize)
     for q in paths[i].iter_mut() {
         *q = start;
     }
+    // `exact_tail`: the backward values of the others' plan, read in the
+    // alive sets without robot `i` (which its path does not touch)
+    let without_i = (score == ConstructScore::ExactTail).then(|| {
+        let mut tb = Tables::without_alpha(d, paths.to_vec());
+        tb.ready(d, 0, 0);
+        tb
+    });
     // where mass cannot leave the alive sets containing robot `i`, the
     // other sets' mass is the same whatever `i` does: the walks are then
     // scored on robot `i`'s sets alone (every score shifts by the same
@@ -726,7 +803,7 @@ fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize)
         construct_dfs(
             d,
             paths,
-            (i, only),
+            (i, only, without_i.as_ref()),
             t,
             depth,
             0,
@@ -751,7 +828,7 @@ fn construct_robot(d: &mut Dense, paths: &mut [Vec<NodeId>], i: usize, h: usize)
 fn construct_dfs(
     d: &mut Dense,
     paths: &[Vec<NodeId>],
-    (i, only): (usize, Option<u32>),
+    (i, only, without_i): (usize, Option<u32>, Option<&Tables>),
     t0: usize,
     depth: usize,
     k: usize,
@@ -802,7 +879,23 @@ fn construct_dfs(
             d.total(hi)
         };
         let acc2 = acc + here;
-        if k + 1 == depth {
+        if let (true, Some(tb)) = (k + 1 == depth, without_i) {
+            // what the walk's mass costs after it with robot i gone
+            // (`W_t` counts step t's own term, `here`)
+            let (n, ns) = (d.n, d.ns);
+            let w = tb.backward(t);
+            let mut future = 0.0;
+            for a in (0..ns).filter(|&a| only.is_none() || a >> i & 1 == 1) {
+                let b = a & !(1 << i);
+                for v in 0..n {
+                    future += hi[v * ns + a] * w[v * ns + b];
+                }
+            }
+            let score = acc + future;
+            if score < best.0 - 1e-12 {
+                *best = (score, walk[0]);
+            }
+        } else if k + 1 == depth {
             // terminal term: mass robot i could still reach, near its last node
             let row = g.distances_from(x);
             let (n, ns) = (d.n, d.ns);
@@ -823,7 +916,7 @@ fn construct_dfs(
             construct_dfs(
                 d,
                 paths,
-                (i, only),
+                (i, only, without_i),
                 t0,
                 depth,
                 k + 1,
@@ -1538,7 +1631,7 @@ mod tests {
             let mut d = Dense::new(&s);
             assert!(!d.local());
             let g = &*s.graph;
-            let paths = construct(&mut d, 2);
+            let paths = construct(&mut d, 2, ConstructScore::Potential);
             let mut tb = Tables::new(&mut d, paths.clone());
             let mut bufs = WindowBufs::new(&d, 3);
             let tm = s.t_max as usize;
@@ -1576,5 +1669,91 @@ mod tests {
             kept > 10 && windows > 100,
             "only {kept} of {windows} windows improve"
         );
+    }
+
+    /// Every path robot `r` can walk from its start over `0..=tm`.
+    fn all_paths(g: &Graph, start: NodeId, tm: usize) -> Vec<Vec<NodeId>> {
+        let mut out = vec![vec![start]];
+        for _ in 0..tm {
+            out = out
+                .into_iter()
+                .flat_map(|p: Vec<NodeId>| {
+                    let last = p[p.len() - 1];
+                    std::iter::once(last)
+                        .chain(g.neighbours(last).iter().map(|&x| x as NodeId))
+                        .map(move |x| {
+                            let mut p2 = p.clone();
+                            p2.push(x);
+                            p2
+                        })
+                        .collect::<Vec<_>>()
+                })
+                .collect();
+        }
+        out
+    }
+
+    /// With a look-ahead as long as the horizon the `exact_tail` score of a
+    /// walk is its plan's whole `E[T]`, so the construction must give each
+    /// robot its brute-force best response to the others' paths (under
+    /// pre-deployment and per-step failures, a reactive target and the swap
+    /// rule); a second pass keeps each robot's best response and is never
+    /// worse than the first.
+    #[test]
+    fn exact_tail_construction_over_the_whole_horizon_is_the_best_response() {
+        let cases = [
+            ("random_walk", "node", "{predeployment: 0.3}"),
+            ("random_walk", "node", "{in_execution: 0.15}"),
+            (
+                "reactive_adversarial",
+                "node_or_swap",
+                "{predeployment: 0.2}",
+            ),
+        ];
+        for (motion, capture, failure) in cases {
+            let s = scenario(&format!(
+                "graph: office\nrobots: {{count: 2}}\n\
+                 target: {{motion: {motion}, start: uniform}}\n\
+                 failure: {failure}\ncapture: {capture}\nhorizon: 6\nalgorithm: resilient_planner\n"
+            ));
+            let mut d = Dense::new(&s);
+            let g = &*s.graph;
+            let tm = s.t_max as usize;
+            let e = |d: &mut Dense, paths: &[Vec<NodeId>]| {
+                let mut tb = Tables::new(d, paths.to_vec());
+                tb.settle(d);
+                tb.mean_capture_time()
+            };
+            let mut paths: Vec<Vec<NodeId>> = s.starts.iter().map(|&v| vec![v; tm + 1]).collect();
+            for r in 0..d.nr {
+                construct_robot(&mut d, &mut paths, r, tm, ConstructScore::ExactTail);
+                let got = e(&mut d, &paths);
+                let mut best = f64::INFINITY;
+                for q in all_paths(g, s.starts[r], tm) {
+                    let mut p2 = paths.clone();
+                    p2[r] = q;
+                    best = best.min(e(&mut d, &p2));
+                }
+                assert!(
+                    (got - best).abs() <= 1e-12 * best,
+                    "{motion} {capture} {failure}: robot {r} constructed {got}, best response {best}"
+                );
+            }
+            let one = e(&mut d, &paths);
+            let p2 = ResilientPlannerParams {
+                construct_horizon: tm,
+                construct_score: ConstructScore::ExactTail,
+                construct_passes: 2,
+                max_sweeps: 0,
+                ..Default::default()
+            };
+            let (planned, st) = plan(&s, &p2);
+            assert!(
+                st.constructed <= one * (1.0 + 1e-12),
+                "{failure}: {} > {one}",
+                st.constructed
+            );
+            assert!((e(&mut d, &planned) - st.constructed).abs() <= 1e-12 * one);
+        }
     }
 }
