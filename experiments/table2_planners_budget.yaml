@@ -2,7 +2,9 @@
 # thorough search sized to about 10 CPU s per cell (issue 14): the kicks of
 # experiments/table2_planners_thorough.yaml (100 random + 500 guided at
 # N = 5) scaled by team size, since a kick's cost grows with the 2^N alive
-# sets: 3x at N = 3 (300 + 1500), 2x at N = 4 (200 + 1000). Same protocol
+# sets: 3x at N = 3 (300 + 1500), 2x at N = 4 (200 + 1000), started from
+# the independent planner's construction (`construct_score: exact_tail`,
+# `construct_passes: 2`; docs/planners.md measures both). Same protocol
 # as experiments/table2_planners.yaml (depot start, target uniform away
 # from the depot's neighbourhood, random walk, t_max = 2n, exact RS and
 # 1000 Monte Carlo runs). docs/planners.md compares it cell by cell with
@@ -22,7 +24,7 @@ evaluation: {runs: 1000, exact: true}
 sweep:
   graph: [museum, office]
   robots.count+algorithm:
-    - [3, {resilient_planner: {kicks: 300, guided_kicks: 1500}}]
-    - [4, {resilient_planner: {kicks: 200, guided_kicks: 1000}}]
-    - [5, {resilient_planner: {kicks: 100, guided_kicks: 500}}]
+    - [3, {resilient_planner: {kicks: 300, guided_kicks: 1500, construct_score: exact_tail, construct_passes: 2}}]
+    - [4, {resilient_planner: {kicks: 200, guided_kicks: 1000, construct_score: exact_tail, construct_passes: 2}}]
+    - [5, {resilient_planner: {kicks: 100, guided_kicks: 500, construct_score: exact_tail, construct_passes: 2}}]
   failure.predeployment: [0.1, 0.2, 0.3]

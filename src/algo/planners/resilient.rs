@@ -1671,28 +1671,6 @@ mod tests {
         );
     }
 
-    /// Every path robot `r` can walk from its start over `0..=tm`.
-    fn all_paths(g: &Graph, start: NodeId, tm: usize) -> Vec<Vec<NodeId>> {
-        let mut out = vec![vec![start]];
-        for _ in 0..tm {
-            out = out
-                .into_iter()
-                .flat_map(|p: Vec<NodeId>| {
-                    let last = p[p.len() - 1];
-                    std::iter::once(last)
-                        .chain(g.neighbours(last).iter().map(|&x| x as NodeId))
-                        .map(move |x| {
-                            let mut p2 = p.clone();
-                            p2.push(x);
-                            p2
-                        })
-                        .collect::<Vec<_>>()
-                })
-                .collect();
-        }
-        out
-    }
-
     /// With a look-ahead as long as the horizon the `exact_tail` score of a
     /// walk is its plan's whole `E[T]`, so the construction must give each
     /// robot its brute-force best response to the others' paths (under
@@ -1728,10 +1706,11 @@ mod tests {
             for r in 0..d.nr {
                 construct_robot(&mut d, &mut paths, r, tm, ConstructScore::ExactTail);
                 let got = e(&mut d, &paths);
+                // every path from its start: a window over steps 1..=t_max
                 let mut best = f64::INFINITY;
-                for q in all_paths(g, s.starts[r], tm) {
+                for w in walks(g, &paths, r, (1, tm)) {
                     let mut p2 = paths.clone();
-                    p2[r] = q;
+                    p2[r][1..].copy_from_slice(&w);
                     best = best.min(e(&mut d, &p2));
                 }
                 assert!(

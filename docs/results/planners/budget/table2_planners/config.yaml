@@ -18,6 +18,8 @@ horizon: 2n
 algorithm:
   resilient_planner:
     construct_horizon: 4
+    construct_score: potential
+    construct_passes: 1
     window: 4
     max_sweeps: 30
     polish_evaluations: 3000
@@ -43,14 +45,20 @@ sweep:
     - resilient_planner:
         kicks: 300
         guided_kicks: 1500
+        construct_score: exact_tail
+        construct_passes: 2
   - - 4
     - resilient_planner:
         kicks: 200
         guided_kicks: 1000
+        construct_score: exact_tail
+        construct_passes: 2
   - - 5
     - resilient_planner:
         kicks: 100
         guided_kicks: 500
+        construct_score: exact_tail
+        construct_passes: 2
   failure.predeployment:
   - 0.1
   - 0.2
