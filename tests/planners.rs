@@ -352,7 +352,8 @@ fn resilient_planner_gap_to_optimum() {
 }
 
 /// The opt-in moves (rebuilds with their own look-ahead, random and guided
-/// kicks, whole-path re-routes, windows of two robots at once) start from
+/// kicks, whole-path re-routes, windows of two robots at once, time
+/// shifts) start from
 /// the default search's plan and keep a change only on a strict exact
 /// gain, so they never end worse than the default; on random instances
 /// each must also find something.
@@ -387,8 +388,18 @@ fn rebuilds_kicks_reroutes_and_pair_windows_never_worsen_the_default_plan() {
             pair_window: 1,
             ..base.clone()
         },
+        ResilientPlannerParams {
+            shifts: 2,
+            ..base.clone()
+        },
+        ResilientPlannerParams {
+            kicks: 30,
+            kick_shifts: true,
+            shift_span: 3,
+            ..base.clone()
+        },
     ];
-    let (mut better, mut seed, mut checked) = ([0; 5], 2000, 0);
+    let (mut better, mut seed, mut checked) = ([0; 7], 2000, 0);
     while checked < 40 {
         seed += 1;
         let s = random_instance(seed);
@@ -405,7 +416,8 @@ fn rebuilds_kicks_reroutes_and_pair_windows_never_worsen_the_default_plan() {
         }
         checked += 1;
     }
-    // rebuilds, kicks, guided kicks, re-routes, pair windows
+    // rebuilds, kicks, guided kicks, re-routes, pair windows, time shifts,
+    // kicks with time shifts
     assert!(
         better.iter().all(|&b| b > 0),
         "improved instances per move (of {checked}): {better:?}"
@@ -1503,5 +1515,104 @@ fn the_last_steps_capture_filter_is_within_its_rounding_bound_of_the_exact_score
     assert!(
         sensors > 10,
         "only {sensors} scenarios with stationary sensors"
+    );
+}
+
+/// Every time shift of robot `r` in `p` by at most `span` steps (a delay:
+/// wait at `t`, drop the step at `s`; an advance: drop the step at `t`,
+/// wait at `s`), as whole paths: the definition of docs/planners.md, apart
+/// from the dense pass that scores them.
+fn all_shifts(g: &Graph, p: &[NodeId], span: usize) -> Vec<Vec<NodeId>> {
+    let tm = p.len() - 1;
+    let mut out = Vec::new();
+    for t in 0..tm {
+        for s in t + 1..=(t + span).min(tm) {
+            if s == tm || g.is_move(p[s - 1], p[s + 1]) {
+                let mut q = p.to_vec();
+                q[t + 1..=s].copy_from_slice(&p[t..s]);
+                out.push(q);
+            }
+            if t >= 1 && g.is_move(p[t - 1], p[t + 1]) {
+                let mut q = p.to_vec();
+                q[t..s].copy_from_slice(&p[t + 1..=s]);
+                out.push(q);
+            }
+        }
+    }
+    out
+}
+
+/// The best time shift's score is its plan's exact `E[T]` (by
+/// `exact::evaluate`, not the dense recursion that scored it), and no
+/// shift within the span is better, on random instances of every model the
+/// dense recursion holds exactly (reactive targets, the swap rule,
+/// schedules, per-step failures, sensors under pre-deployment failures).
+#[test]
+fn the_best_time_shift_is_exact_and_the_brute_force_best() {
+    use rmures::algo::planners::{shift, tables::Tables};
+    let (mut checked, mut found) = (0, 0);
+    let mut seed = 5000;
+    while checked < 60 {
+        seed += 1;
+        let mut s = random_instance(seed);
+        s.t_max = 7;
+        if dense::dense_exact_reason(&s).is_some() {
+            continue;
+        }
+        let mut rng = stream(seed, 91, Purpose::Setup, 0);
+        let mut pick = |m: usize| (rng.next_u64() % m as u64) as usize;
+        let tm = s.t_max as usize;
+        let paths: Vec<Vec<NodeId>> = s
+            .starts
+            .iter()
+            .map(|&q| random_walk_from(&s.graph, q, tm, &mut pick))
+            .collect();
+        let r = pick(s.num_robots());
+        let span = 1 + pick(5);
+        let mut d = dense::Dense::new(&s);
+        let mut tb = Tables::new(&mut d, paths.clone());
+        let e = |p: &[Vec<NodeId>]| {
+            exact::evaluate(&s, p, &ExactLimits::default())
+                .unwrap()
+                .mean_capture_time
+        };
+        let mut best = f64::INFINITY;
+        for q in all_shifts(&s.graph, &paths[r], span) {
+            let mut p2 = paths.clone();
+            p2[r] = q;
+            best = best.min(e(&p2));
+        }
+        checked += 1;
+        let got = shift::best_shift(&mut d, &mut tb, r, span, None, f64::INFINITY);
+        let Some(sh) = got else {
+            assert!(
+                best.is_infinite(),
+                "seed {seed}: no shift found, brute force {best}"
+            );
+            continue;
+        };
+        found += 1;
+        let mut p2 = paths.clone();
+        p2[r][sh.a..sh.a + sh.nodes.len()].copy_from_slice(&sh.nodes);
+        assert!(
+            p2[r].windows(2).all(|w| s.graph.is_move(w[0], w[1])),
+            "seed {seed}: illegal"
+        );
+        let tol = 1e-9 * best.max(1.0);
+        assert!(
+            (e(&p2) - sh.total).abs() <= tol,
+            "seed {seed}: scored {} but is {}",
+            sh.total,
+            e(&p2)
+        );
+        assert!(
+            (sh.total - best).abs() <= tol,
+            "seed {seed}: best {} against brute force {best}",
+            sh.total
+        );
+    }
+    assert!(
+        found >= 50,
+        "only {found} of {checked} instances had a shift"
     );
 }

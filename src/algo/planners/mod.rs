@@ -9,6 +9,7 @@
 //! - [`reroute`]: `resilient`'s whole-path re-route of one robot (a linearised best response);
 //! - [`dense`]: the incremental exact evaluator the planners search with;
 //! - [`tables`]: one plan's evaluator tables, updated lazily, with an undo journal;
+//! - [`shift`]: `resilient`'s time shifts of one robot's stretch (a move of the exact search);
 //! - [`sampled`]: `resilient`'s scalable mode on sampled failure histories;
 //! - [`memo`]: history planners, their decision memo and the per-run registry;
 //! - [`belief`]: the one belief update FHPE and the MILP plan on.
@@ -23,4 +24,5 @@ pub mod optimal_paths;
 pub mod reroute;
 pub mod resilient;
 pub mod sampled;
+pub mod shift;
 pub mod tables;

@@ -51,6 +51,7 @@
 use super::dense::{at_t, dense_exact_reason, CaptureFilter, Dense, SparseDelta, MAX_DENSE_ROBOTS};
 use super::reroute;
 use super::sampled::{self, Sampled};
+use super::shift;
 use super::tables::Tables;
 use crate::algo::{Algorithm, ParamProblems, PrepareContext, Prepared};
 use crate::exact::{self, ExactLimits};
@@ -108,6 +109,16 @@ pub struct ResilientPlannerParams {
     /// kept only on a strict exact gain, then a local search around it);
     /// 0 for none.
     pub pair_window: usize,
+    /// Rounds of time shifts (one robot's stretch moved a step later or
+    /// earlier, at most `shift_span` steps long; [`super::shift`]), each
+    /// kept on a strict exact gain and followed by a local search; after
+    /// the kicks.
+    pub shifts: usize,
+    /// Longest stretch a time shift moves.
+    pub shift_span: usize,
+    /// After every kick's local search, the kicked robot's best time shift
+    /// starting near the kick (and a local search after it), kept with the kick.
+    pub kick_shifts: bool,
 }
 
 /// `resilient_planner.construct_score`: how the construction scores a
@@ -216,6 +227,9 @@ impl Default for ResilientPlannerParams {
             reroutes: 0,
             guided_kicks: 0,
             pair_window: 0,
+            shifts: 0,
+            shift_span: 48,
+            kick_shifts: false,
         }
     }
 }
@@ -252,6 +266,8 @@ pub struct PlanStats {
     pub guided_kept: usize,
     /// Two-robot windows kept.
     pub pair_moves: usize,
+    /// Time shifts kept.
+    pub shifts_kept: usize,
 }
 
 impl Algorithm for ResilientPlanner {
@@ -261,6 +277,7 @@ impl Algorithm for ResilientPlanner {
     fn check_params(&self, problems: &mut ParamProblems) {
         problems.at_least("construct_horizon", self.0.construct_horizon as u64, 1);
         problems.at_least("construct_passes", self.0.construct_passes as u64, 1);
+        problems.at_least("shift_span", self.0.shift_span as u64, 1);
         problems.at_least("window", self.0.window as u64, 1);
         if let Some(h) = self.0.rebuild_horizon {
             problems.at_least("rebuild_horizon", h as u64, 1);
@@ -349,6 +366,9 @@ impl Algorithm for ResilientPlanner {
         if self.0.pair_window > 0 {
             extras.insert("pair_moves".into(), stats.pair_moves.into());
         }
+        if self.0.shifts > 0 {
+            extras.insert("shifts_kept".into(), stats.shifts_kept.into());
+        }
         if approx {
             extras.insert("polish_evaluations".into(), stats.polish_evaluations.into());
         }
@@ -436,9 +456,16 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
     );
     // on a `withdraw` stand-in the opt-in moves' gains are the stand-in's:
     // the plans before them are polished too, and the best kept (below)
-    let opt_in = [p.exchanges, p.kicks, p.guided_kicks, p.reroutes, p.rebuilds]
-        .iter()
-        .any(|&x| x > 0);
+    let opt_in = [
+        p.exchanges,
+        p.kicks,
+        p.guided_kicks,
+        p.reroutes,
+        p.rebuilds,
+        p.shifts,
+    ]
+    .iter()
+    .any(|&x| x > 0);
     let default_plan = (approx && opt_in).then(|| tables.paths.clone());
     // exchanges: two robots swap their path suffixes where their nodes
     // allow it (a move no window of one robot can make), then descend again
@@ -460,6 +487,7 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
         );
     }
     iterated_local_search(&mut d, &mut tables, p, &mut stats);
+    shift_rounds(&mut d, &mut tables, p, &mut stats);
     reroute_rounds(&mut d, &mut tables, p, &mut stats);
     // ruin and recreate: re-build one robot's path against the others,
     // descend from its windows (others' as changes reach them), keep if better
@@ -499,6 +527,7 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
             stats.guided_kept = 0;
             stats.reroutes_kept = 0;
             stats.rebuilds_kept = 0;
+            stats.shifts_kept = 0;
         }
         if let Ok(e) = exact::evaluate(s, &paths, &ExactLimits::default()) {
             stats.planned = e.mean_capture_time;
@@ -559,6 +588,45 @@ fn best_polished(
         *paths = plan;
     }
     best.1
+}
+
+/// `p.shifts` rounds over the robots: each robot's best time shift
+/// ([`shift::best_shift`]), then a local search from its windows near the
+/// shift (the others' as its changes reach them), kept on a strict exact
+/// gain; stops after a round that keeps none.
+fn shift_rounds(d: &mut Dense, tb: &mut Tables, p: &ResilientPlannerParams, stats: &mut PlanStats) {
+    let tm = d.s.t_max as usize;
+    for _ in 0..p.shifts {
+        let mut kept = false;
+        for r in 0..d.nr {
+            tb.settle(d);
+            let before = tb.mean_capture_time();
+            let bound = before - 1e-10 * before.max(1.0);
+            let Some(sh) = shift::best_shift(d, tb, r, p.shift_span, None, bound) else {
+                continue;
+            };
+            tb.begin();
+            tb.apply(r, sh.a, &sh.nodes);
+            let reach = p.window.max(1) + 2;
+            let b = sh.a + sh.nodes.len() - 1;
+            let start = Start {
+                steps: Some((sh.a.saturating_sub(reach).max(1), (b + reach).min(tm))),
+                robot: Some(r),
+            };
+            local_search_in(d, tb, p.window.max(1), p.max_sweeps, stats, start);
+            tb.settle(d);
+            if tb.mean_capture_time() < bound {
+                tb.commit();
+                stats.shifts_kept += 1;
+                kept = true;
+            } else {
+                tb.rollback();
+            }
+        }
+        if !kept {
+            break;
+        }
+    }
 }
 
 /// `p.reroutes` rounds: every robot's whole route re-planned by
@@ -1086,6 +1154,21 @@ fn iterated_local_search(
             robot: Some(r),
         };
         local_search_in(d, tb, w, p.max_sweeps, stats, start);
+        if p.kick_shifts {
+            tb.settle(d);
+            let now = tb.mean_capture_time();
+            let near = start.steps;
+            let bound = now - 1e-10 * now.max(1.0);
+            if let Some(sh) = shift::best_shift(d, tb, r, p.shift_span, near, bound) {
+                tb.apply(r, sh.a, &sh.nodes);
+                let b = sh.a + sh.nodes.len() - 1;
+                let start = Start {
+                    steps: Some((sh.a.saturating_sub(reach).max(1), (b + reach).min(tm))),
+                    robot: Some(r),
+                };
+                local_search_in(d, tb, w, p.max_sweeps, stats, start);
+            }
+        }
         tb.settle(d);
         if tb.mean_capture_time() < before - 1e-10 * before.max(1.0) {
             tb.commit();
