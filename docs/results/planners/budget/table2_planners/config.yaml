@@ -33,6 +33,9 @@ algorithm:
     reroutes: 0
     guided_kicks: 0
     pair_window: 0
+    shifts: 0
+    shift_span: 48
+    kick_shifts: false
 evaluation:
   runs: 1000
   exact: true
