@@ -1172,6 +1172,12 @@ pub(super) fn at_t(paths: &[Vec<NodeId>], t: usize, out: &mut Vec<NodeId>) {
     out.extend(paths.iter().map(|p| p[t]));
 }
 
+/// The team's nodes at step `t`, robot `r` at `x` instead.
+pub(super) fn team_at(paths: &[Vec<NodeId>], t: usize, r: usize, x: NodeId, out: &mut Vec<NodeId>) {
+    at_t(paths, t, out);
+    out[r] = x;
+}
+
 /// `E[T]` of padded `paths` by the dense recursion (no tables kept).
 pub fn mean_capture_time(s: &Scenario, paths: &[Vec<NodeId>]) -> f64 {
     let mut d = Dense::new(s);

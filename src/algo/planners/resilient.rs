@@ -48,7 +48,9 @@
 
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
-use super::dense::{at_t, dense_exact_reason, CaptureFilter, Dense, SparseDelta, MAX_DENSE_ROBOTS};
+use super::dense::{
+    at_t, dense_exact_reason, team_at, CaptureFilter, Dense, SparseDelta, MAX_DENSE_ROBOTS,
+};
 use super::reroute;
 use super::sampled::{self, Sampled};
 use super::shift;
@@ -814,12 +816,6 @@ fn best_exchange(
         }
     }
     found
-}
-
-fn team_at(paths: &[Vec<NodeId>], t: usize, r: usize, x: NodeId, out: &mut Vec<NodeId>) {
-    out.clear();
-    out.extend(paths.iter().map(|q| q[t]));
-    out[r] = x;
 }
 
 /// Step 1: sequential receding-horizon construction on the exact objective.

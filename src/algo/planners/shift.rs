@@ -19,7 +19,7 @@
 //! holds (reactive targets and the swap rule included); the caller keeps
 //! a shift only on a strict gain of the recomputed tables.
 
-use super::dense::Dense;
+use super::dense::{team_at, Dense};
 use super::tables::Tables;
 use crate::graph::NodeId;
 
@@ -137,9 +137,9 @@ impl Pass {
         let mut acc = tb.prefix(t0);
         let mut at = paths[r][t0];
         for tau in t0 + 1..=t0 + steps {
-            team(paths, tau - 1, r, at, &mut self.prev);
+            team_at(paths, tau - 1, r, at, &mut self.prev);
             at = node(tau);
-            team(paths, tau, r, at, &mut self.pos);
+            team_at(paths, tau, r, at, &mut self.pos);
             let moves = (&self.prev[..], &self.pos[..]);
             d.step_from(
                 tau as u32,
@@ -163,8 +163,8 @@ impl Pass {
                 acc
             } else {
                 // back on the plan at `tau + 1`: the plan's own steps on
-                team(paths, tau, r, at, &mut self.prev);
-                team(paths, tau + 1, r, paths[r][tau + 1], &mut self.pos);
+                team_at(paths, tau, r, at, &mut self.prev);
+                team_at(paths, tau + 1, r, paths[r][tau + 1], &mut self.pos);
                 let moves = (&self.prev[..], &self.pos[..]);
                 let t1 = (tau + 1) as u32;
                 d.step_from(t1, moves, &self.x, &mut self.scratch, &mut self.y, None);
@@ -180,11 +180,4 @@ impl Pass {
             }
         }
     }
-}
-
-/// The team's nodes at step `t`, robot `r` at `x`.
-fn team(paths: &[Vec<NodeId>], t: usize, r: usize, x: NodeId, out: &mut Vec<NodeId>) {
-    out.clear();
-    out.extend(paths.iter().map(|q| q[t]));
-    out[r] = x;
 }
