@@ -400,12 +400,16 @@ fn rebuilds_kicks_reroutes_and_pair_windows_never_worsen_the_default_plan() {
         },
     ];
     let (mut better, mut seed, mut checked) = ([0; 7], 2000, 0);
+    let mut kick_shifts = 0;
     while checked < 40 {
         seed += 1;
         let s = random_instance(seed);
         let e0 = exact_e(&s, &base);
         for (i, p) in moves.iter().enumerate() {
             let e = exact_e(&s, p);
+            if p.kick_shifts {
+                kick_shifts += plan(&s, p).1.kick_shifts_kept;
+            }
             assert!(
                 e <= e0 + 1e-9 * e0,
                 "seed {seed}, move {i}: {e} worse than the default's {e0}"
@@ -422,6 +426,8 @@ fn rebuilds_kicks_reroutes_and_pair_windows_never_worsen_the_default_plan() {
         better.iter().all(|&b| b > 0),
         "improved instances per move (of {checked}): {better:?}"
     );
+    // the kicks alone improve too: the shifts after them must also act
+    assert!(kick_shifts > 0, "no kick kept a time shift");
 }
 
 /// With stationary sensors and in-execution failures the search runs on a
@@ -812,6 +818,13 @@ mod issue14 {
         );
         assert!(
             e.contains("construct_score") && e.contains("exact_tail"),
+            "{e}"
+        );
+        let e = load_err(
+            "graph: museum\nrobots: {count: 3}\nalgorithm: {resilient_planner: {kick_shifts: true}}\n",
+        );
+        assert!(
+            e.contains("algorithm.resilient_planner.kick_shifts") && e.contains("guided_kicks"),
             "{e}"
         );
     }
@@ -1523,6 +1536,15 @@ fn the_last_steps_capture_filter_is_within_its_rounding_bound_of_the_exact_score
 /// wait at `s`), as whole paths: the definition of docs/planners.md, apart
 /// from the dense pass that scores them.
 fn all_shifts(g: &Graph, p: &[NodeId], span: usize) -> Vec<Vec<NodeId>> {
+    all_shifts_from(g, p, span)
+        .into_iter()
+        .map(|(_, q)| q)
+        .collect()
+}
+
+/// [`all_shifts`], each with its first changed step (`t + 1` for a delay,
+/// `t` for an advance).
+fn all_shifts_from(g: &Graph, p: &[NodeId], span: usize) -> Vec<(usize, Vec<NodeId>)> {
     let tm = p.len() - 1;
     let mut out = Vec::new();
     for t in 0..tm {
@@ -1530,12 +1552,12 @@ fn all_shifts(g: &Graph, p: &[NodeId], span: usize) -> Vec<Vec<NodeId>> {
             if s == tm || g.is_move(p[s - 1], p[s + 1]) {
                 let mut q = p.to_vec();
                 q[t + 1..=s].copy_from_slice(&p[t..s]);
-                out.push(q);
+                out.push((t + 1, q));
             }
             if t >= 1 && g.is_move(p[t - 1], p[t + 1]) {
                 let mut q = p.to_vec();
                 q[t..s].copy_from_slice(&p[t + 1..=s]);
-                out.push(q);
+                out.push((t, q));
             }
         }
     }
@@ -1550,7 +1572,7 @@ fn all_shifts(g: &Graph, p: &[NodeId], span: usize) -> Vec<Vec<NodeId>> {
 #[test]
 fn the_best_time_shift_is_exact_and_the_brute_force_best() {
     use rmures::algo::planners::{shift, tables::Tables};
-    let (mut checked, mut found) = (0, 0);
+    let (mut checked, mut improved) = (0, 0);
     let mut seed = 5000;
     while checked < 60 {
         seed += 1;
@@ -1583,6 +1605,39 @@ fn the_best_time_shift_is_exact_and_the_brute_force_best() {
             best = best.min(e(&p2));
         }
         checked += 1;
+        // with a window of first changed steps and the plan's own E[T] as
+        // the bound: the best strict gain there, or none
+        let (lo, hi) = (1 + pick(tm), 1 + pick(tm));
+        let (lo, hi) = (lo.min(hi), lo.max(hi));
+        let cur = e(&paths);
+        let mut best_near = f64::INFINITY;
+        for (a, q) in all_shifts_from(&s.graph, &paths[r], span) {
+            if (lo..=hi).contains(&a) {
+                let mut p2 = paths.clone();
+                p2[r] = q;
+                best_near = best_near.min(e(&p2));
+            }
+        }
+        let tol = 1e-9 * cur.max(1.0);
+        match shift::best_shift(&mut d, &mut tb, r, span, Some((lo, hi)), cur) {
+            Some(sh) => {
+                assert!(
+                    (lo..=hi).contains(&sh.a),
+                    "seed {seed}: shift at {} outside {lo}..={hi}",
+                    sh.a
+                );
+                assert!(
+                    (sh.total - best_near).abs() <= tol && sh.total < cur,
+                    "seed {seed}: near {} against {best_near}",
+                    sh.total
+                );
+                improved += 1;
+            }
+            None => assert!(
+                best_near >= cur - tol,
+                "seed {seed}: missed {best_near} < {cur}"
+            ),
+        }
         let got = shift::best_shift(&mut d, &mut tb, r, span, None, f64::INFINITY);
         let Some(sh) = got else {
             assert!(
@@ -1591,7 +1646,6 @@ fn the_best_time_shift_is_exact_and_the_brute_force_best() {
             );
             continue;
         };
-        found += 1;
         let mut p2 = paths.clone();
         p2[r][sh.a..sh.a + sh.nodes.len()].copy_from_slice(&sh.nodes);
         assert!(
@@ -1612,7 +1666,7 @@ fn the_best_time_shift_is_exact_and_the_brute_force_best() {
         );
     }
     assert!(
-        found >= 50,
-        "only {found} of {checked} instances had a shift"
+        improved >= 10,
+        "a shift near the window improved only {improved} of {checked} plans"
     );
 }

@@ -13,9 +13,11 @@
 //!    near the walk's end that robot `i` could still catch, weighted
 //!    `0.5^hops`) that breaks ties when no mass is within reach. With
 //!    `construct_score: exact_tail` a walk is scored instead by the exact
-//!    `E[T]` of the plan in which robot `i` stops detecting after it (the
-//!    mass left at the walk's end valued by the backward tables of the
-//!    alive sets without `i`); `construct_passes: 2` then builds each
+//!    `E[T]` of the plan in which robot `i` withdraws right after it, as if
+//!    it failed there (the mass left at the walk's end valued by the
+//!    backward tables of the alive sets without `i`; under a schedule, with
+//!    stationary sensors or a reactive target "failed" is the model's own
+//!    failed robot, which is only a score for the search); `construct_passes: 2` then builds each
 //!    robot's path once more against the others' finished ones, kept on an
 //!    exact gain (the independent planner's construction, docs/planners.md).
 //! 2. **Local search** (coordinate descent over path windows): for every
@@ -133,9 +135,10 @@ pub enum ConstructScore {
     /// hop): a heuristic for what comes after.
     #[default]
     Potential,
-    /// The exact `E[T]` of the plan in which the robot stops detecting
-    /// after the walk (the others' paths as they are): the after-walk
-    /// value of every alive set's mass is that set's without the robot.
+    /// The exact `E[T]` of the plan in which the robot withdraws right
+    /// after the walk, as if it failed there (the others' paths as they
+    /// are): the after-walk value of every alive set's mass is that set's
+    /// without the robot.
     ExactTail,
 }
 
@@ -158,8 +161,9 @@ pub enum PlannerMode {
 /// the search's scratch (`window + 3` more, and `pair_window + 3` for the
 /// pair windows, which hold theirs during a local search); twice the
 /// tables where a whole-path move scores a second plan beside the current
-/// one (the `exact_tail` construction's own tables, two thirds of one
-/// plan's, fit in that or in the first pass's share).
+/// one or kicks and shifts keep an undo journal (the `exact_tail`
+/// construction's own tables, two thirds of one plan's, fit in that or in
+/// the first pass's share).
 pub fn exact_table_bytes(s: &Scenario, p: &ResilientPlannerParams) -> u64 {
     let ns = 1u64 << s.num_robots().min(62);
     let per_step = ns.saturating_mul(s.num_nodes() as u64 * 8);
@@ -169,8 +173,10 @@ pub fn exact_table_bytes(s: &Scenario, p: &ResilientPlannerParams) -> u64 {
         0
     };
     // a whole-path move (rebuilds, re-routes, the construction's later
-    // passes) holds a second plan's tables while it scores it
-    let plans = if p.rebuilds > 0 || p.reroutes > 0 || p.construct_passes > 1 {
+    // passes) holds a second plan's tables while it scores it, and a
+    // kick's or a shift's undo journal can save up to about as much
+    let journal = p.kicks > 0 || p.guided_kicks > 0 || p.shifts > 0;
+    let plans = if journal || p.rebuilds > 0 || p.reroutes > 0 || p.construct_passes > 1 {
         2
     } else {
         1
@@ -270,6 +276,8 @@ pub struct PlanStats {
     pub pair_moves: usize,
     /// Time shifts kept.
     pub shifts_kept: usize,
+    /// Kicks kept with a time shift after their descent.
+    pub kick_shifts_kept: usize,
 }
 
 impl Algorithm for ResilientPlanner {
@@ -280,6 +288,10 @@ impl Algorithm for ResilientPlanner {
         problems.at_least("construct_horizon", self.0.construct_horizon as u64, 1);
         problems.at_least("construct_passes", self.0.construct_passes as u64, 1);
         problems.at_least("shift_span", self.0.shift_span as u64, 1);
+        let kicks = self.0.kicks + self.0.guided_kicks;
+        problems.require(!self.0.kick_shifts || kicks > 0, "kick_shifts", || {
+            "shifts the kicked robot after each kick: it needs `kicks` or `guided_kicks` above 0".into()
+        });
         problems.at_least("window", self.0.window as u64, 1);
         if let Some(h) = self.0.rebuild_horizon {
             problems.at_least("rebuild_horizon", h as u64, 1);
@@ -370,6 +382,9 @@ impl Algorithm for ResilientPlanner {
         }
         if self.0.shifts > 0 {
             extras.insert("shifts_kept".into(), stats.shifts_kept.into());
+        }
+        if self.0.kick_shifts {
+            extras.insert("kick_shifts_kept".into(), stats.kick_shifts_kept.into());
         }
         if approx {
             extras.insert("polish_evaluations".into(), stats.polish_evaluations.into());
@@ -530,6 +545,7 @@ pub fn plan(s: &Scenario, p: &ResilientPlannerParams) -> (Vec<Vec<NodeId>>, Plan
             stats.reroutes_kept = 0;
             stats.rebuilds_kept = 0;
             stats.shifts_kept = 0;
+            stats.kick_shifts_kept = 0;
         }
         if let Ok(e) = exact::evaluate(s, &paths, &ExactLimits::default()) {
             stats.planned = e.mean_capture_time;
@@ -1150,12 +1166,14 @@ fn iterated_local_search(
             robot: Some(r),
         };
         local_search_in(d, tb, w, p.max_sweeps, stats, start);
+        let mut shifted = None;
         if p.kick_shifts {
             tb.settle(d);
             let now = tb.mean_capture_time();
             let near = start.steps;
             let bound = now - 1e-10 * now.max(1.0);
-            if let Some(sh) = shift::best_shift(d, tb, r, p.shift_span, near, bound) {
+            shifted = shift::best_shift(d, tb, r, p.shift_span, near, bound);
+            if let Some(sh) = &shifted {
                 tb.apply(r, sh.a, &sh.nodes);
                 let b = sh.a + sh.nodes.len() - 1;
                 let start = Start {
@@ -1172,6 +1190,9 @@ fn iterated_local_search(
                 stats.guided_kept += 1;
             } else {
                 stats.kicks_kept += 1;
+            }
+            if shifted.is_some() {
+                stats.kick_shifts_kept += 1;
             }
         } else {
             tb.rollback();
@@ -1812,6 +1833,127 @@ mod tests {
                 st.constructed
             );
             assert!((e(&mut d, &planned) - st.constructed).abs() <= 1e-12 * one);
+        }
+    }
+
+    /// A look-ahead walk's `exact_tail` score is the exact `E[T]` of the
+    /// plan in which the robot withdraws right after the walk, computed
+    /// here apart from the backward tables the score reads: forward, with
+    /// the robot's alive sets' mass moved to the sets without it after the
+    /// walk's last step. The construction's first step must be the first
+    /// node of the best walk, and its score that walk's `E[T]` (exactly
+    /// where every alive set is scored; pre-deployment, per-step failures
+    /// and both together, a reactive target, the swap rule).
+    #[test]
+    fn exact_tail_scores_are_the_e_t_with_the_robot_withdrawn_after_the_walk() {
+        let cases = [
+            ("random_walk", "node", "{predeployment: 0.3}"),
+            ("random_walk", "node", "{in_execution: 0.1}"),
+            (
+                "random_walk",
+                "node",
+                "{predeployment: 0.2, in_execution: 0.05}",
+            ),
+            (
+                "reactive_adversarial",
+                "node_or_swap",
+                "{in_execution: 0.1}",
+            ),
+        ];
+        for (motion, capture, failure) in cases {
+            let s = scenario(&format!(
+                "graph: office\nrobots: {{count: 3}}\n\
+                 target: {{motion: {motion}, start: uniform}}\n\
+                 failure: {failure}\ncapture: {capture}\nhorizon: 16\nalgorithm: resilient_planner\n"
+            ));
+            let mut d = Dense::new(&s);
+            let g = &*s.graph;
+            let tm = s.t_max as usize;
+            let (i, h) = (2, 3);
+            // robots 0 and 1 on their constructed paths, robot 2 at its start
+            let mut paths: Vec<Vec<NodeId>> = s.starts.iter().map(|&v| vec![v; tm + 1]).collect();
+            for r in 0..i {
+                construct_robot(&mut d, &mut paths, r, 2, ConstructScore::Potential);
+            }
+            let mut without_i = Tables::without_alpha(&mut d, paths.clone());
+            without_i.ready(&mut d, 0, 0);
+            let only = (d.delta_sets(i).len() < d.ns).then_some(1 << i);
+            let mut bufs = WindowBufs::new(&d, h);
+            d.initial(&mut bufs.m[0]);
+            let mut best = (f64::INFINITY, paths[i][0]);
+            let mut walk = vec![0; h];
+            let args = (i, only, Some(&without_i));
+            construct_dfs(
+                &mut d, &paths, args, 1, h, 0, 0.0, &mut walk, &mut bufs, &mut best,
+            );
+            // every walk of h steps, withdrawn after it, forward
+            let (n, ns, len) = (d.n, d.ns, d.len());
+            let (mut prev, mut pos) = (Vec::new(), Vec::new());
+            let mut gone = |w: &[NodeId]| {
+                let (mut x, mut y, mut scratch) = (vec![0.0; len], vec![0.0; len], vec![0.0; len]);
+                d.initial(&mut x);
+                let mut e = 0.0;
+                for t in 1..tm {
+                    let at = |t: usize| {
+                        if t == 0 {
+                            paths[i][0]
+                        } else {
+                            w[(t - 1).min(h - 1)]
+                        }
+                    };
+                    team_at(&paths, t - 1, i, at(t - 1), &mut prev);
+                    team_at(&paths, t, i, at(t), &mut pos);
+                    d.step_from(t as u32, (&prev, &pos), &x, &mut scratch, &mut y, None);
+                    std::mem::swap(&mut x, &mut y);
+                    if t == h {
+                        for v in 0..n {
+                            for a in (0..ns).filter(|a| a >> i & 1 == 1) {
+                                x[v * ns + (a & !(1 << i))] += x[v * ns + a];
+                                x[v * ns + a] = 0.0;
+                            }
+                        }
+                    }
+                    e += d.total(&x);
+                }
+                e
+            };
+            let mut walks = vec![Vec::new()];
+            for _ in 0..h {
+                walks = walks
+                    .into_iter()
+                    .flat_map(|w: Vec<NodeId>| {
+                        let last = w.last().copied().unwrap_or(paths[i][0]);
+                        g.closed_neighbourhood(last)
+                            .iter()
+                            .map(|&x| {
+                                let mut w2 = w.clone();
+                                w2.push(x as NodeId);
+                                w2
+                            })
+                            .collect::<Vec<_>>()
+                    })
+                    .collect();
+            }
+            let scored: Vec<(f64, NodeId)> = walks.iter().map(|w| (gone(w), w[0])).collect();
+            let least = scored.iter().map(|x| x.0).fold(f64::INFINITY, f64::min);
+            let via_first = scored
+                .iter()
+                .filter(|x| x.1 == best.1)
+                .map(|x| x.0)
+                .fold(f64::INFINITY, f64::min);
+            let tol = 1e-12 * least;
+            assert!(
+                via_first <= least + tol,
+                "{motion} {failure}: first step {} leads to {via_first}, the best walk to {least}",
+                best.1
+            );
+            if only.is_none() {
+                assert!(
+                    (best.0 - least).abs() <= tol,
+                    "{motion} {failure}: scored {}, withdrawn forward {least}",
+                    best.0
+                );
+            }
         }
     }
 }

@@ -52,9 +52,10 @@ pub fn best_shift(
     if tm < 2 || span == 0 {
         return None;
     }
-    tb.settle(d);
-    tb.ready(d, 0, 1);
     let (lo, hi) = starts.unwrap_or((1, tm));
+    // every `W` read is at a step after the first changed one
+    tb.settle(d);
+    tb.ready(d, 0, lo.max(1));
     let sc = d.s;
     let g = &*sc.graph;
     let mut pass = Pass::new(d, bound);
@@ -76,7 +77,7 @@ pub fn best_shift(
         if !g.is_move(p[t - 1], p[t + 1]) {
             continue;
         }
-        let last = (t + span).min(tm);
+        let last = t.saturating_add(span).min(tm);
         pass.run(
             d,
             tb,
