@@ -1179,6 +1179,24 @@ fn random_walk_from(
     w
 }
 
+/// Random walks from every robot's start over the whole horizon, and the
+/// generator that drew them (for further draws), from `(seed, salt)`.
+fn random_plan(
+    s: &Scenario,
+    seed: u64,
+    salt: u64,
+) -> (Vec<Vec<NodeId>>, impl FnMut(usize) -> usize) {
+    let mut rng = stream(seed, salt, Purpose::Setup, 0);
+    let mut pick = move |m: usize| (rng.next_u64() % m as u64) as usize;
+    let tm = s.t_max as usize;
+    let paths = s
+        .starts
+        .iter()
+        .map(|&q| random_walk_from(&s.graph, q, tm, &mut pick))
+        .collect();
+    (paths, pick)
+}
+
 /// A random plan on a random scenario the sparse window scoring handles
 /// (non-reactive target, `node` capture, exact dense evaluation), and a
 /// window of robot `r` at steps `a..=b` with a random walk `new` for it
@@ -1199,14 +1217,8 @@ fn random_window_case(seed: u64, salt: u64) -> Option<WindowCase> {
     if !dense::Dense::new(&s).local() || dense::dense_exact_reason(&s).is_some() {
         return None;
     }
-    let mut rng = stream(seed, salt, Purpose::Setup, 0);
-    let mut pick = |m: usize| (rng.next_u64() % m as u64) as usize;
+    let (paths, mut pick) = random_plan(&s, seed, salt);
     let tm = s.t_max as usize;
-    let paths: Vec<Vec<NodeId>> = s
-        .starts
-        .iter()
-        .map(|&q| random_walk_from(&s.graph, q, tm, &mut pick))
-        .collect();
     let r = pick(s.num_robots());
     let a = 1 + pick(tm);
     let b = a + pick(tm + 1 - a);
@@ -1581,14 +1593,8 @@ fn the_best_time_shift_is_exact_and_the_brute_force_best() {
         if dense::dense_exact_reason(&s).is_some() {
             continue;
         }
-        let mut rng = stream(seed, 91, Purpose::Setup, 0);
-        let mut pick = |m: usize| (rng.next_u64() % m as u64) as usize;
+        let (paths, mut pick) = random_plan(&s, seed, 91);
         let tm = s.t_max as usize;
-        let paths: Vec<Vec<NodeId>> = s
-            .starts
-            .iter()
-            .map(|&q| random_walk_from(&s.graph, q, tm, &mut pick))
-            .collect();
         let r = pick(s.num_robots());
         let span = 1 + pick(5);
         let mut d = dense::Dense::new(&s);

@@ -1673,6 +1673,16 @@ mod tests {
         exp.cells[0].scenario.clone()
     }
 
+    /// OFFICE with `robots` robots, `t_max` `horizon` and the given target
+    /// motion, capture rule and failure model (YAML flow maps).
+    fn office(motion: &str, capture: &str, failure: &str, robots: usize, horizon: u32) -> Scenario {
+        scenario(&format!(
+            "graph: office\nrobots: {{count: {robots}}}\n\
+             target: {{motion: {motion}, start: uniform}}\n\
+             failure: {failure}\ncapture: {capture}\nhorizon: {horizon}\nalgorithm: resilient_planner\n"
+        ))
+    }
+
     /// Every walk of robot `r`'s window `a..=b` that [`window_moves`] allows.
     fn walks(
         g: &Graph,
@@ -1723,11 +1733,7 @@ mod tests {
         ];
         let (mut kept, mut windows) = (0, 0);
         for (motion, capture, failure) in cases {
-            let s = scenario(&format!(
-                "graph: office\nrobots: {{count: 3}}\n\
-                 target: {{motion: {motion}, start: uniform}}\n\
-                 failure: {failure}\ncapture: {capture}\nhorizon: 30\nalgorithm: resilient_planner\n"
-            ));
+            let s = office(motion, capture, failure, 3, 30);
             let mut d = Dense::new(&s);
             assert!(!d.local());
             let g = &*s.graph;
@@ -1789,11 +1795,7 @@ mod tests {
             ),
         ];
         for (motion, capture, failure) in cases {
-            let s = scenario(&format!(
-                "graph: office\nrobots: {{count: 2}}\n\
-                 target: {{motion: {motion}, start: uniform}}\n\
-                 failure: {failure}\ncapture: {capture}\nhorizon: 6\nalgorithm: resilient_planner\n"
-            ));
+            let s = office(motion, capture, failure, 2, 6);
             let mut d = Dense::new(&s);
             let g = &*s.graph;
             let tm = s.t_max as usize;
@@ -1861,11 +1863,7 @@ mod tests {
             ),
         ];
         for (motion, capture, failure) in cases {
-            let s = scenario(&format!(
-                "graph: office\nrobots: {{count: 3}}\n\
-                 target: {{motion: {motion}, start: uniform}}\n\
-                 failure: {failure}\ncapture: {capture}\nhorizon: 16\nalgorithm: resilient_planner\n"
-            ));
+            let s = office(motion, capture, failure, 3, 16);
             let mut d = Dense::new(&s);
             let g = &*s.graph;
             let tm = s.t_max as usize;
