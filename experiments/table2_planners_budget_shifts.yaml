@@ -5,7 +5,7 @@
 # src/algo/planners/shift.rs): after every kick's descent the kicked
 # robot's best shift near the kick (`kick_shifts`), and rounds of every
 # robot's best shift after the kicks (`shifts: 10`), each kept only on an
-# exact gain. About twice the budget search's time (17-24 s a cell here).
+# exact gain. About twice the budget search's time (17-30 s a cell here).
 # docs/planners.md ("An independent yardstick") compares it cell by cell
 # with the independent planner.
 # Run (one thread, so timings.json gives each cell's CPU time):
