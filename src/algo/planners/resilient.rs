@@ -627,10 +627,7 @@ fn shift_rounds(d: &mut Dense, tb: &mut Tables, p: &ResilientPlannerParams, stat
             tb.apply(r, sh.a, &sh.nodes);
             let reach = p.window.max(1) + 2;
             let b = sh.a + sh.nodes.len() - 1;
-            let start = Start {
-                steps: Some((sh.a.saturating_sub(reach).max(1), (b + reach).min(tm))),
-                robot: Some(r),
-            };
+            let start = Start::near(Some(r), (sh.a, b), reach, tm);
             local_search_in(d, tb, p.window.max(1), p.max_sweeps, stats, start);
             tb.settle(d);
             if tb.mean_capture_time() < bound {
@@ -746,10 +743,7 @@ fn pair_descent(d: &mut Dense, tb: &mut Tables, p: &ResilientPlannerParams, stat
                         tb.apply(r2, a, &walk[l..]);
                         stats.pair_moves += 1;
                         improved = true;
-                        let start = Start {
-                            steps: Some((a.saturating_sub(reach).max(1), (b + reach).min(tm))),
-                            robot: None,
-                        };
+                        let start = Start::near(None, (a, b), reach, tm);
                         local_search_in(d, tb, p.window.max(1), p.max_sweeps, stats, start);
                     }
                 }
@@ -1161,10 +1155,7 @@ fn iterated_local_search(
             p.window.max(1)
         };
         let reach = w + 2;
-        let start = Start {
-            steps: Some((a.saturating_sub(reach).max(1), (b + reach).min(tm))),
-            robot: Some(r),
-        };
+        let start = Start::near(Some(r), (a, b), reach, tm);
         local_search_in(d, tb, w, p.max_sweeps, stats, start);
         let mut shifted = None;
         if p.kick_shifts {
@@ -1176,10 +1167,7 @@ fn iterated_local_search(
             if let Some(sh) = &shifted {
                 tb.apply(r, sh.a, &sh.nodes);
                 let b = sh.a + sh.nodes.len() - 1;
-                let start = Start {
-                    steps: Some((sh.a.saturating_sub(reach).max(1), (b + reach).min(tm))),
-                    robot: Some(r),
-                };
+                let start = Start::near(Some(r), (sh.a, b), reach, tm);
                 local_search_in(d, tb, w, p.max_sweeps, stats, start);
             }
         }
@@ -1225,6 +1213,15 @@ impl Start {
         steps: None,
         robot: None,
     };
+
+    /// The window starts within `reach` steps of a change at steps `a..=b`
+    /// (clamped to `1..=t_max`), of `robot`'s windows (`None`: everyone's).
+    fn near(robot: Option<usize>, (a, b): (usize, usize), reach: usize, tm: usize) -> Start {
+        Start {
+            steps: Some((a.saturating_sub(reach).max(1), (b + reach).min(tm))),
+            robot,
+        }
+    }
 }
 
 /// [`local_search`], examining at first only the window starts of `start`;
